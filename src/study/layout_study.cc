@@ -24,11 +24,18 @@ bool Usable(const std::vector<ReferenceHole>& holes) {
 
 bool On(const Study& study, ErrorSource s) { return study.sources[static_cast<int>(s)]; }
 
-// The values every layout run collects, in this order: the study's metrics,
-// then the workpiece-frame error at each hole (3-D and in-plane).
-std::vector<HoleValue> LayoutValues(const Study& study) {
+// The study's metrics, per hole and sample: what paired differences need.
+std::vector<HoleValue> MetricValues(const Study& study) {
   std::vector<HoleValue> values;
   for (const Metric m : study.layouts.metrics) values.push_back(CompensatedMetric(m));
+  return values;
+}
+
+// What each layout's own run collects: the metrics, then the
+// workpiece-frame error at each hole (3-D and in-plane) for the closed-form
+// comparison.
+std::vector<HoleValue> LayoutValues(const Study& study) {
+  std::vector<HoleValue> values = MetricValues(study);
   values.push_back([](const HoleOutcome& h) { return h.workpiece_frame_error.position_3d_mm; });
   values.push_back(
       [](const HoleOutcome& h) { return h.workpiece_frame_error.position_inplane_mm; });
@@ -53,15 +60,13 @@ struct LayoutRun {
 };
 
 LayoutRun RunLayout(const Study& study, const InverseKinematics& ik,
-                    const std::vector<ReferenceHole>& holes, bool collect,
+                    const std::vector<ReferenceHole>& holes, const std::vector<HoleValue>& values,
                     StudyProgress& progress) {
   CellDesign cell = study.cell;
   cell.workpiece.reference_holes = holes;
   Variant variant = StudyVariant(study);
   variant.cell = &cell;
-  VariantResult result =
-      RunVariant(study, variant, ik, study.samples,
-                 collect ? LayoutValues(study) : std::vector<HoleValue>{}, progress);
+  VariantResult result = RunVariant(study, variant, ik, study.samples, values, progress);
   return LayoutRun{std::move(cell), std::move(result)};
 }
 
@@ -126,8 +131,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
 
   std::vector<LayoutRun> runs;
   for (const LayoutVariant& layout : settings.layouts) {
-    ValidateCell(study.cell, "layout '" + layout.name + "'");
-    runs.push_back(RunLayout(study, ik, layout.holes, true, progress));
+    runs.push_back(RunLayout(study, ik, layout.holes, LayoutValues(study), progress));
   }
 
   StudyOutcome outcome;
@@ -265,7 +269,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
         }
         continue;
       }
-      const LayoutRun run = RunLayout(study, ik, remaining, true, progress);
+      const LayoutRun run = RunLayout(study, ik, remaining, MetricValues(study), progress);
       for (std::size_t m = 0; m < metrics; ++m) {
         const Metric metric = settings.metrics[m];
         const QuantileDifference d =
@@ -292,7 +296,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
         for (int sign = 0; sign < 2; ++sign) {
           std::vector<ReferenceHole> moved = layout.holes;
           moved[r].position_mm += (sign ? step : -step) * directions[d];
-          const LayoutRun run = RunLayout(study, ik, moved, false, progress);
+          const LayoutRun run = RunLayout(study, ik, moved, {}, progress);
           for (std::size_t m = 0; m < metrics && m < 8; ++m) {
             p95[sign][m] = run.result.statistics.Panel(Stage::kCompensated, settings.metrics[m])
                                .Quantile(0.95);

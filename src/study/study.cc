@@ -78,15 +78,6 @@ void CheckPlanAgainstEndEffector(const ConfigReader& cell_reader, const CellDesi
 
 const char* StudyTypeName(StudyType type) { return kStudyTypes[static_cast<int>(type)].c_str(); }
 
-void ValidateCell(const CellDesign& cell, const std::string& what) {
-  std::string why;
-  const std::optional<InverseKinematics> ik = InverseKinematics::ForModel(cell.robot, &why);
-  if (!ik) throw InputError(what + ": the robot model is not supported: " + why);
-  std::string error;
-  PlanMoves(cell, *ik, &error);
-  if (!error.empty()) throw InputError(what + ": " + error);
-}
-
 StudyTree LoadStudyTree(const std::string& path) {
   StudyTree source;
   source.path = path;
@@ -296,7 +287,6 @@ Study ReadStudy(const StudyTree& source) {
   piece("robot", [&](const ConfigReader& r) { robot = ReadRobotPreset(r); });
   study.cell.robot = robot.model;
   study.cell.robot_home = robot.home;
-  study.robot_source = robot.source;
   std::string why;
   const std::optional<InverseKinematics> ik = InverseKinematics::ForModel(robot.model, &why);
   if (!ik) {
@@ -305,7 +295,6 @@ Study ReadStudy(const StudyTree& source) {
   }
   TrackerClass tracker;
   piece("tracker", [&](const ConfigReader& r) { tracker = ReadTrackerClass(r); });
-  study.tracker_name = tracker.name;
   piece("end_effector",
         [&](const ConfigReader& r) { study.cell.end_effector = ReadEndEffector(r); });
   piece("workpiece", [&](const ConfigReader& r) { study.cell.workpiece = ReadWorkpiece(r); });

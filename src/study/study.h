@@ -81,8 +81,6 @@ struct Study {
   std::uint64_t seed = 1;
 
   CellDesign cell;
-  std::string robot_source;
-  std::string tracker_name;
   ErrorModel errors;
   SourceMask sources = AllSourcesOn();
   CompensationSettings compensation;
@@ -120,9 +118,5 @@ void OverrideSeed(Study* study, std::uint64_t seed);
 
 // The closed-form IK for the study's robot (validated by LoadStudy).
 InverseKinematics MakeInverseKinematics(const Study& study);
-
-// The study's pieces re-validated after a change (layouts and sweeps build
-// variants of one study): throws InputError naming `what`.
-void ValidateCell(const CellDesign& cell, const std::string& what);
 
 }  // namespace posebudget

@@ -33,11 +33,4 @@ Pose RandomPose(Rng& rng, double translation_range_mm) {
   return pose;
 }
 
-void OrthonormalBasis(const Vec3& axis, Vec3* u, Vec3* v) {
-  const Vec3 a = axis.normalized();
-  const Vec3 helper = std::abs(a.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  *u = a.cross(helper).normalized();
-  *v = a.cross(*u);
-}
-
 }  // namespace posebudget::testing

@@ -17,7 +17,5 @@ Mat3 RandomRotation(Rng& rng);
 // Rotation uniform over SO(3), translation uniform in a cube of half-width
 // `translation_range_mm`.
 Pose RandomPose(Rng& rng, double translation_range_mm);
-// Two unit vectors orthogonal to `axis` (and to each other).
-void OrthonormalBasis(const Vec3& axis, Vec3* u, Vec3* v);
 
 }  // namespace posebudget::testing
