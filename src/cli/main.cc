@@ -7,24 +7,24 @@
 
 #include "cli/commands.h"
 #include "io/input_error.h"
+#include "version.h"
 
 int main(int argc, char** argv) {
   using namespace posebudget;
   CLI::App app{"posebudget: Monte Carlo error budget for laser-tracker-guided robotic drilling"};
   app.require_subcommand(1);
+  app.set_version_flag(
+      "--version", std::string("posebudget ") + ToolVersion() + " (commit " + GitCommit() + ")");
   std::vector<cli::CommandAction> actions;
   actions.push_back(cli::AddRunCommand(app));
   actions.push_back(cli::AddValidateCommand(app));
   actions.push_back(cli::AddMatchCommand(app));
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
+    // --help and --version are "errors" with exit code 0; every real
+    // command-line error is bad input.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     for (const cli::CommandAction& action : actions) {

@@ -2,32 +2,68 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace posebudget::cli {
 
-ProgressLine::ProgressLine(std::int64_t total, bool quiet, std::string label)
-    : total_(total),
-      active_(!quiet && ::isatty(STDERR_FILENO)),
-      label_(std::move(label)),
-      start_(std::chrono::steady_clock::now()) {}
+std::string Count(std::int64_t n, const std::string& singular, const std::string& plural) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural);
+}
 
-void ProgressLine::Update(std::int64_t done) {
-  if (!active_) return;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
-  const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
-  std::fprintf(stderr, "\r%lld / %lld %s (%3.0f%%), %.0f %s/s, ETA %.0f s   ",
-               static_cast<long long>(done), static_cast<long long>(total_), label_.c_str(),
-               total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0,
-               rate, label_.c_str(), eta);
+ProgressLine::ProgressLine(std::int64_t samples, bool quiet, bool forced)
+    : samples_(samples),
+      mode_(quiet                     ? Mode::kOff
+            : ::isatty(STDERR_FILENO) ? Mode::kTerminal
+                                      : Mode::kLog),
+      interval_s_(forced ? kForcedInterval_s : kLogInterval_s),
+      start_(std::chrono::steady_clock::now()),
+      forced_(forced && !quiet) {}
+
+void ProgressLine::Start(const std::string& what) {
+  if (!forced_) return;
+  std::fprintf(stderr, "%s\n", what.c_str());
   std::fflush(stderr);
-  drawn_ = true;
+}
+
+std::string ProgressLine::Text(std::int64_t done, std::int64_t total, double elapsed_s) const {
+  total = std::max<std::int64_t>(total, 1);
+  done = std::clamp<std::int64_t>(done, 0, total);
+  const double fraction = static_cast<double>(done) / static_cast<double>(total);
+  const double rate = elapsed_s > 0 ? static_cast<double>(done) / elapsed_s : 0.0;
+  const double eta_s = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+  char buffer[200];
+  const std::int64_t runs = samples_ > 0 ? (total + samples_ - 1) / samples_ : 1;
+  if (runs <= 1) {
+    std::snprintf(
+        buffer, sizeof buffer, "%lld / %lld samples (%3.0f %%), %.0f samples/s, ETA %.0f s",
+        static_cast<long long>(done), static_cast<long long>(total), 100.0 * fraction, rate, eta_s);
+  } else {
+    std::snprintf(buffer, sizeof buffer,
+                  "%3.0f %% of %lld runs x %lld samples, %.0f samples/s, ETA %.0f s",
+                  100.0 * fraction, static_cast<long long>(runs), static_cast<long long>(samples_),
+                  rate, eta_s);
+  }
+  return buffer;
+}
+
+void ProgressLine::Update(std::int64_t done, std::int64_t total) {
+  if (mode_ == Mode::kOff) return;
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (mode_ == Mode::kTerminal) {
+    std::fprintf(stderr, "\r%-76s", Text(done, total, elapsed_s).c_str());
+    drawn_ = true;
+  } else {
+    if (elapsed_s - last_print_s_ < interval_s_) return;
+    last_print_s_ = elapsed_s;
+    std::fprintf(stderr, "%s\n", Text(done, total, elapsed_s).c_str());
+  }
+  std::fflush(stderr);
 }
 
 void ProgressLine::Finish() {
-  if (active_ && drawn_) {
+  if (mode_ == Mode::kTerminal && drawn_) {
     std::fprintf(stderr, "\r%*s\r", 78, "");
     std::fflush(stderr);
   }

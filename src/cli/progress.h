@@ -1,5 +1,11 @@
-// The progress line on stderr: samples done, rate, ETA. Silent with --quiet
-// or when stderr is not a terminal (logs and CI stay clean).
+// The progress line on stderr: how far the study is, rate and ETA.
+// - On a terminal it is redrawn in place about four times a second.
+// - Otherwise (logs, CI) a long run prints a line every kLogInterval_s,
+//   so that short runs stay silent; --progress prints a start line at once
+//   and a line every second, terminal or not.
+// - --quiet silences it.
+// It counts the samples the user asked for: a study made of several runs
+// (a budget, layouts, a sweep) shows the runs and the share of all work.
 #pragma once
 
 #include <chrono>
@@ -10,18 +16,34 @@ namespace posebudget::cli {
 
 class ProgressLine {
  public:
-  ProgressLine(std::int64_t total, bool quiet, std::string label = "samples");
-  void Update(std::int64_t done);
-  // Clears the line (call before printing anything else).
+  enum class Mode { kOff, kTerminal, kLog };
+  static constexpr double kLogInterval_s = 5.0;
+  static constexpr double kForcedInterval_s = 1.0;
+
+  // `samples`: the study's samples (per run).
+  ProgressLine(std::int64_t samples, bool quiet, bool forced);
+  // Prints the start line (forced mode only).
+  void Start(const std::string& what);
+  // `done` and `total`: sample-runs so far and in all (the total of a sweep
+  // shrinks when its bisection needs fewer runs than budgeted).
+  void Update(std::int64_t done, std::int64_t total);
+  // Clears a terminal line (call before printing anything else).
   void Finish();
-  bool active() const { return active_; }
+  bool active() const { return mode_ != Mode::kOff; }
 
  private:
-  std::int64_t total_;
-  bool active_;
-  std::string label_;
+  std::string Text(std::int64_t done, std::int64_t total, double elapsed_s) const;
+
+  std::int64_t samples_;
+  Mode mode_;
+  double interval_s_;
   std::chrono::steady_clock::time_point start_;
+  bool forced_ = false;
+  double last_print_s_ = 0.0;
   bool drawn_ = false;
 };
+
+// "1 thread", "2 threads".
+std::string Count(std::int64_t n, const std::string& singular, const std::string& plural);
 
 }  // namespace posebudget::cli

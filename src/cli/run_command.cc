@@ -1,6 +1,11 @@
 // posebudget run / validate: the main job.
+#include <omp.h>
+
+#include <algorithm>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <thread>
 
 #include "cli/commands.h"
 #include "cli/interrupt.h"
@@ -13,15 +18,23 @@ namespace {
 
 struct RunArguments {
   std::string study_file;
-  std::int64_t samples = 0;
-  std::int64_t seed = -1;
+  std::optional<std::string> samples;
+  std::optional<std::string> seed;
   int threads = 0;
   std::string out;
   bool quiet = false;
+  bool progress = false;
 };
 
 void PrintWarnings(const Study& study) {
   for (const std::string& warning : study.warnings) std::cerr << "warning: " << warning << "\n";
+}
+
+int MaxThreads() {
+  // Each thread holds a simulator workspace and its own histograms (a few
+  // MB): more threads than 4x the hardware's only cost memory.
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(8, 4 * hardware);
 }
 
 }  // namespace
@@ -34,29 +47,42 @@ CommandAction AddRunCommand(CLI::App& app) {
       "closed-loop compensation of every drill hole per sample, and write CSV reports "
       "(default folder reports/<study name>/).");
   command->add_option("study", args->study_file, "Study file (YAML)")->required();
-  command->add_option("--samples", args->samples, "Override study.samples")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--seed", args->seed, "Override study.seed")->check(CLI::NonNegativeNumber);
-  command->add_option("--threads", args->threads, "Threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+  command->add_option("--samples", args->samples,
+                      "Override study.samples (validated like the file's value)");
+  command->add_option("--seed", args->seed, "Override study.seed (0 to 2^64 - 1)");
+  const int max_threads = MaxThreads();
+  command
+      ->add_option("--threads", args->threads,
+                   "Threads (default: all cores; at most " + std::to_string(max_threads) +
+                       ", 4x the hardware threads)")
+      ->check(CLI::Range(1, max_threads));
   command->add_option("--out", args->out, "Report folder (default reports/<study name>/)");
-  command->add_flag("--quiet", args->quiet, "No progress line and no summary");
+  CLI::Option* quiet = command->add_flag("--quiet", args->quiet,
+                                         "Print nothing on success (errors still go to stderr)");
+  command
+      ->add_flag("--progress", args->progress,
+                 "A start line, then a progress line every second, even without a terminal")
+      ->excludes(quiet);
   return [command, args]() -> int {
     if (!command->parsed()) return -1;
-    Study study = LoadStudy(args->study_file);
-    if (args->samples > 0) OverrideSamples(&study, args->samples);
-    if (args->seed >= 0) OverrideSeed(&study, static_cast<std::uint64_t>(args->seed));
+    const Study study = LoadStudy(args->study_file, StudyOverrides{args->samples, args->seed});
     PrintWarnings(study);
 
     InstallInterruptHandlers();
-    ProgressLine progress(TotalSamples(study), args->quiet);
+    ProgressLine progress(study.samples, args->quiet, args->progress);
     StudyRunOptions options;
     options.output_directory = args->out;
     options.threads = args->threads;
     options.interrupt = &InterruptRequested();
     if (progress.active()) {
-      options.progress = [&progress](std::int64_t done, std::int64_t) { progress.Update(done); };
+      options.progress = [&progress](std::int64_t done, std::int64_t total) {
+        progress.Update(done, total);
+      };
     }
+    const int threads = args->threads > 0 ? args->threads : omp_get_max_threads();
+    progress.Start("running " + std::string(StudyTypeName(study.type)) + " study '" + study.name +
+                   "': " + Count(study.samples, "sample", "samples") + ", " +
+                   Count(threads, "thread", "threads"));
     const StudyOutcome outcome = RunStudy(study, options);
     progress.Finish();
     if (outcome.interrupted) {
@@ -64,7 +90,8 @@ CommandAction AddRunCommand(CLI::App& app) {
                 << " samples: no reports were written\n";
       return 128 + (InterruptSignal() ? InterruptSignal() : 2);
     }
-    if (!args->quiet) std::cout << outcome.summary;
+    if (args->quiet) return 0;
+    std::cout << outcome.summary;
     std::cout << "reports in " << outcome.directory << "/:";
     for (const std::string& report : outcome.reports) std::cout << " " << report;
     std::cout << "\n";
@@ -89,10 +116,17 @@ CommandAction AddValidateCommand(CLI::App& app) {
       names += std::string(names.empty() ? "" : ", ") + ErrorSourceName(ErrorSourceAt(i));
     }
     std::cout << *file << ": valid " << StudyTypeName(study.type) << " study '" << study.name
-              << "': " << study.samples << " samples, " << study.cell.workpiece.drill_holes.size()
-              << " drill holes, " << study.cell.workpiece.reference_holes.size()
-              << " reference holes, " << study.cell.stations.size() << " tracker station(s); "
-              << sources_on << " error sources on" << (names.empty() ? "" : ": " + names) << "\n";
+              << "': " << Count(study.samples, "sample", "samples") << ", "
+              << Count(static_cast<std::int64_t>(study.cell.workpiece.drill_holes.size()),
+                       "drill hole", "drill holes")
+              << ", "
+              << Count(static_cast<std::int64_t>(study.cell.workpiece.reference_holes.size()),
+                       "reference hole", "reference holes")
+              << ", "
+              << Count(static_cast<std::int64_t>(study.cell.stations.size()), "tracker station",
+                       "tracker stations")
+              << "; " << Count(sources_on, "error source", "error sources") << " on"
+              << (names.empty() ? "" : ": " + names) << "\n";
     return 0;
   };
 }

@@ -359,6 +359,33 @@ long long ConfigReader::Integer(const std::string& key, long long fallback,
   return Integer(key, rule);
 }
 
+std::uint64_t ConfigReader::Unsigned64(const std::string& key, std::uint64_t fallback) const {
+  if (!Has(key)) {
+    Record(key, ConfigNode::Scalar(std::to_string(fallback)));
+    return fallback;
+  }
+  const ConfigNode& value = Require(key);
+  const std::string expected = "an integer in [0, 18446744073709551615]";
+  std::uint64_t number = 0;
+  bool ok =
+      value.kind == ConfigNode::Kind::kScalar && !value.scalar.empty() && value.scalar.size() <= 20;
+  for (std::size_t i = 0; ok && i < value.scalar.size(); ++i) {
+    const char c = value.scalar[i];
+    const std::uint64_t digit = static_cast<std::uint64_t>(c - '0');
+    if (c < '0' || c > '9' || number > (UINT64_MAX - digit) / 10) {
+      ok = false;
+    } else {
+      number = number * 10 + digit;
+    }
+  }
+  if (!ok) {
+    throw ConfigError(value.mark, KeyPath(key),
+                      "expected " + expected + ", got " + KindName(value));
+  }
+  Record(key, ConfigNode::Scalar(std::to_string(number)));
+  return number;
+}
+
 bool ConfigReader::Boolean(const std::string& key) const {
   const ConfigNode& value = RequireScalar(key, "true or false");
   if (value.scalar != "true" && value.scalar != "false") {

@@ -9,6 +9,7 @@
 // tree: that is the fully resolved study a manifest stores.
 #pragma once
 
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -96,6 +97,9 @@ class ConfigReader {
   double Number(const std::string& key, double fallback, const NumberRule& rule = {}) const;
   long long Integer(const std::string& key, const NumberRule& rule = {}) const;
   long long Integer(const std::string& key, long long fallback, const NumberRule& rule = {}) const;
+  // An unsigned 64-bit integer read exactly from its digits (seeds use the
+  // whole range, which a double cannot hold).
+  std::uint64_t Unsigned64(const std::string& key, std::uint64_t fallback) const;
   bool Boolean(const std::string& key) const;
   bool Boolean(const std::string& key, bool fallback) const;
   std::string String(const std::string& key) const;

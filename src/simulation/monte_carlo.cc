@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <mutex>
@@ -31,38 +32,53 @@ RunSummary RunSamples(const SimulationInputs& inputs, std::int64_t count,
   std::mutex failure_mutex;
   Clock::time_point last_progress = start;
 
-  // Dynamic scheduling in small chunks: samples cost about the same, but a
-  // sample whose holes need more iterations costs more; the chunk keeps the
-  // scheduling overhead negligible. The schedule does not affect results.
+  // Threads take chunks of consecutive samples from a shared counter: the
+  // samples cost about the same, but a sample whose holes need more
+  // iterations costs more, and the chunk keeps the scheduling overhead
+  // negligible. The schedule does not affect results. Unlike an `omp for`,
+  // the loop ends as soon as the run is stopped, however many samples are
+  // left (an interrupt at 10^9 remaining samples returns at once).
+  constexpr std::int64_t kChunk = 4;
+  std::atomic<std::int64_t> next{0};
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     SampleSimulator& simulator = *simulators[static_cast<std::size_t>(t)];
     SampleSink& sink = *(*sinks)[static_cast<std::size_t>(t)];
     SampleResult result;
-#pragma omp for schedule(dynamic, 4)
-    for (std::int64_t i = 0; i < count; ++i) {
-      if (stopped.load(std::memory_order_relaxed)) continue;
-      if (control.interrupt && control.interrupt->load(std::memory_order_relaxed)) {
-        stopped = true;
-        continue;
-      }
-      try {
-        simulator.Run(address_of(i), &result);
-        sink.Consume(i, result);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        stopped = true;
-        continue;
-      }
-      const std::int64_t finished = ++done;
-      if (t == 0 && control.progress) {
-        const Clock::time_point now = Clock::now();
-        if (std::chrono::duration<double>(now - last_progress).count() >=
-            control.progress_interval_s) {
-          last_progress = now;
-          control.progress(finished);
+    bool running = true;
+    while (running) {
+      const std::int64_t begin = next.fetch_add(kChunk, std::memory_order_relaxed);
+      if (begin >= count) break;
+      const std::int64_t end = std::min(count, begin + kChunk);
+      for (std::int64_t i = begin; i < end; ++i) {
+        if (stopped.load(std::memory_order_relaxed)) {
+          running = false;
+          break;
+        }
+        if (control.interrupt && control.interrupt->load(std::memory_order_relaxed)) {
+          stopped = true;
+          running = false;
+          break;
+        }
+        try {
+          simulator.Run(address_of(i), &result);
+          sink.Consume(i, result);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          stopped = true;
+          running = false;
+          break;
+        }
+        const std::int64_t finished = ++done;
+        if (t == 0 && control.progress) {
+          const Clock::time_point now = Clock::now();
+          if (std::chrono::duration<double>(now - last_progress).count() >=
+              control.progress_interval_s) {
+            last_progress = now;
+            control.progress(finished);
+          }
         }
       }
     }

@@ -79,7 +79,6 @@ BudgetAnalysis AnalyseBudget(const Study& study, const InverseKinematics& ik,
                    ik, n, {}, progress)
             .statistics);
   }
-  if (progress.interrupted()) return analysis;
 
   const std::size_t block = static_cast<std::size_t>(n * holes);
   for (std::size_t o = 0; o < outputs.size(); ++o) {
@@ -229,8 +228,6 @@ StudyOutcome RunBudgetStudy(const Study& study, const StudyRunOptions& options) 
   StudyOutcome outcome;
   outcome.samples_done = progress.done();
   outcome.samples_total = progress.total();
-  outcome.interrupted = progress.interrupted();
-  if (outcome.interrupted) return outcome;
 
   ReportWriter writer(study, options.output_directory);
   WriteBudgetCsv(study, analysis, writer.Open("budget.csv"));

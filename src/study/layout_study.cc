@@ -135,12 +135,6 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   }
 
   StudyOutcome outcome;
-  if (progress.interrupted()) {
-    outcome.interrupted = true;
-    outcome.samples_done = progress.done();
-    outcome.samples_total = progress.total();
-    return outcome;
-  }
 
   std::ostringstream layouts_csv, holes_csv, loo_csv, sensitivity_csv;
   // p95 differences to the baseline layout, [layout][metric].
@@ -319,8 +313,6 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
 
   outcome.samples_done = progress.done();
   outcome.samples_total = progress.total();
-  outcome.interrupted = progress.interrupted();
-  if (outcome.interrupted) return outcome;
   ReportWriter writer(study, options.output_directory);
   writer.Open("layouts.csv") << layouts_csv.str();
   writer.Open("layout_holes.csv") << holes_csv.str();

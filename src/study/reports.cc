@@ -164,7 +164,7 @@ std::string ManifestJson(const Study& study, const RunSummary& run,
   json.String("study_file", study.file).String("study_name", study.name);
   json.String("study_type", StudyTypeName(study.type));
   json.String("study_sha256", Sha256Hex(resolved));
-  json.Integer("seed", static_cast<std::int64_t>(study.seed));
+  json.Raw("seed", std::to_string(study.seed));  // the whole unsigned 64-bit range
   json.Integer("samples_requested", study.samples).Integer("samples", run.samples_done);
   json.Integer("threads", run.threads).Number("wall_time_s", run.wall_seconds);
   json.Number("samples_per_s", run.wall_seconds > 0

@@ -76,6 +76,21 @@ void CheckPlanAgainstEndEffector(const ConfigReader& cell_reader, const CellDesi
 
 }  // namespace
 
+std::string ReportFolderNameProblem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name == "." || name == "..") return "must not be '.' or '..'";
+  if (name.front() == '.') return "must not start with '.' (hidden and temporary folders do)";
+  if (name.find_first_of("/\\") != std::string::npos) return "must not contain '/' or '\\'";
+  // NAME_MAX of Linux file systems, in bytes.
+  if (name.size() > 255) return "must be at most 255 bytes long";
+  for (const char c : name) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      return "must not contain control characters";
+    }
+  }
+  return "";
+}
+
 const char* StudyTypeName(StudyType type) { return kStudyTypes[static_cast<int>(type)].c_str(); }
 
 StudyTree LoadStudyTree(const std::string& path) {
@@ -187,8 +202,9 @@ void ReadLayouts(const ConfigReader& l, const WorkpieceDesign& workpiece, Layout
   layouts->metrics = ReadMetrics(l, "metrics", kDefaultLayoutMetrics);
   layouts->leave_one_out = l.Boolean("leave_one_out", true);
   layouts->move_step_mm = l.Number("move_step_mm", 5.0, InRange(0, 100));
+  // Percentile intervals need a few hundred replicates to mean anything.
   layouts->bootstrap_resamples =
-      static_cast<int>(l.Integer("bootstrap_resamples", 400, InRange(0, 100000)));
+      static_cast<int>(l.Integer("bootstrap_resamples", 400, InRange(100, 100000)));
   layouts->confidence = l.Number("confidence", 0.95, InRange(0.5, 0.999));
   std::set<std::string> names;
   l.ForEachMap("variants", [&](const ConfigReader& v, int) {
@@ -271,10 +287,13 @@ Study ReadStudy(const StudyTree& source) {
     for (std::size_t i = 0; i < kStudyTypes.size(); ++i)
       if (kStudyTypes[i] == type) study.type = static_cast<StudyType>(i);
     study.samples = s.Integer("samples", 10000, IntegerAtLeast(1));
-    study.seed = static_cast<std::uint64_t>(s.Integer("seed", 1, IntegerAtLeast(0)));
-    if (study.name.empty() || study.name.find_first_of("/\\") != std::string::npos) {
-      s.Fail("name", "must be a non-empty name without slashes (it names the report folder)");
+    if (study.type == StudyType::kBudget && study.samples < 2) {
+      // The Sobol estimators take variances over the base samples.
+      s.Fail("samples", "a budget study needs at least 2 samples");
     }
+    study.seed = s.Unsigned64("seed", 1);
+    const std::string problem = ReportFolderNameProblem(study.name);
+    if (!problem.empty()) s.Fail("name", problem + " (the name is the report folder's)");
   });
 
   auto piece = [&](const char* key, const std::function<void(const ConfigReader&)>& read) {
@@ -401,7 +420,26 @@ Study ReadStudy(const StudyTree& source) {
   return study;
 }
 
-Study LoadStudy(const std::string& path) { return ReadStudy(LoadStudyTree(path)); }
+void ApplyOverrides(StudyTree* tree, const StudyOverrides& overrides) {
+  ConfigNode* study = tree->tree.Find("study");
+  // Without a study section ReadStudy reports the missing section itself.
+  if (!study || study->kind != ConfigNode::Kind::kMap) return;
+  auto set = [&](const char* key, const std::optional<std::string>& value, const char* flag) {
+    if (!value) return;
+    ConfigNode node = ConfigNode::Scalar(*value);
+    node.mark.file = std::make_shared<const std::string>(std::string(flag) + " (command line)");
+    node.key_mark = node.mark;
+    study->Set(key, std::move(node));
+  };
+  set("samples", overrides.samples, "--samples");
+  set("seed", overrides.seed, "--seed");
+}
+
+Study LoadStudy(const std::string& path, const StudyOverrides& overrides) {
+  StudyTree tree = LoadStudyTree(path);
+  ApplyOverrides(&tree, overrides);
+  return ReadStudy(tree);
+}
 
 void SetTreeNumber(ConfigNode* tree, const std::string& path, double value) {
   ConfigNode* node = tree;
@@ -440,17 +478,6 @@ void SetTreeNumber(ConfigNode* tree, const std::string& path, double value) {
     throw InputError("the path '" + path + "' does not lead to a number");
   }
   node->scalar = FormatNumber(value);
-}
-
-void OverrideSamples(Study* study, std::int64_t samples) {
-  if (samples < 1) throw InputError("--samples must be >= 1");
-  study->samples = samples;
-  study->resolved.Find("study")->Set("samples", ConfigNode::Scalar(std::to_string(samples)));
-}
-
-void OverrideSeed(Study* study, std::uint64_t seed) {
-  study->seed = seed;
-  study->resolved.Find("study")->Set("seed", ConfigNode::Scalar(std::to_string(seed)));
 }
 
 InverseKinematics MakeInverseKinematics(const Study& study) {

@@ -101,20 +101,32 @@ struct Study {
   StudyTree source;
 };
 
+// Command-line overrides of the study section, as the user typed them.
+// They are written into the tree before it is read, so that they pass
+// exactly the validation the file's values get, and so that every variant
+// read again from the tree (sweep points, scenarios) carries them.
+struct StudyOverrides {
+  std::optional<std::string> samples;  // --samples
+  std::optional<std::string> seed;     // --seed
+};
+
+// Why `name` cannot name a report folder ("" when it can): empty, '.' or
+// '..', a leading '.', path separators, control characters, over 255 bytes.
+std::string ReportFolderNameProblem(const std::string& name);
+
 // Loads the study file and its pieces. Throws ConfigError (exit 2).
 StudyTree LoadStudyTree(const std::string& path);
+// Writes the overrides into study.* of the tree, marked as coming from the
+// command line (errors then name the flag).
+void ApplyOverrides(StudyTree* tree, const StudyOverrides& overrides);
 // Reads and validates a study from its tree. Throws ConfigError / InputError.
 Study ReadStudy(const StudyTree& tree);
-// Both.
-Study LoadStudy(const std::string& path);
+// All three.
+Study LoadStudy(const std::string& path, const StudyOverrides& overrides = {});
 
 // Sets the number at `path` ("a.b[2].c") in the tree; throws InputError
 // naming the path if it does not lead to an existing scalar.
 void SetTreeNumber(ConfigNode* tree, const std::string& path, double value);
-
-// Applies command-line overrides and records them in the resolved tree.
-void OverrideSamples(Study* study, std::int64_t samples);
-void OverrideSeed(Study* study, std::uint64_t seed);
 
 // The closed-form IK for the study's robot (validated by LoadStudy).
 InverseKinematics MakeInverseKinematics(const Study& study);

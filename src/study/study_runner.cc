@@ -72,7 +72,8 @@ StudyOutcome RunMonteCarloStudy(const Study& study, const StudyRunOptions& optio
   std::ostringstream summary;
   summary << study.samples << " samples in " << FormatFixed(result.summary.wall_seconds, 2)
           << " s (" << FormatFixed(result.summary.samples_done / result.summary.wall_seconds, 0)
-          << " samples/s, " << result.summary.threads << " threads)\n"
+          << " samples/s, " << result.summary.threads
+          << (result.summary.threads == 1 ? " thread)\n" : " threads)\n")
           << PanelSummary(result.statistics);
   outcome.summary = summary.str();
   return outcome;
@@ -87,7 +88,9 @@ std::int64_t TotalSamples(const Study& study) {
   return study.samples;
 }
 
-StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options) {
+namespace {
+
+StudyOutcome Dispatch(const Study& study, const StudyRunOptions& options) {
   switch (study.type) {
     case StudyType::kMonteCarlo:
       return RunMonteCarloStudy(study, options);
@@ -99,6 +102,20 @@ StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options) {
       return RunSweepStudy(study, options);
   }
   throw std::logic_error("unknown study type");
+}
+
+}  // namespace
+
+StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options) {
+  try {
+    return Dispatch(study, options);
+  } catch (const StudyInterrupted& stop) {
+    StudyOutcome outcome;
+    outcome.interrupted = true;
+    outcome.samples_done = stop.samples_done;
+    outcome.samples_total = stop.samples_total;
+    return outcome;
+  }
 }
 
 }  // namespace posebudget

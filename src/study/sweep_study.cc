@@ -77,9 +77,7 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
       std::vector<double> values = {a};
       if (two) values.push_back(b);
       grid.back().push_back({values, RunPoint(study, values, progress)});
-      if (progress.interrupted()) break;
     }
-    if (progress.interrupted()) break;
   }
 
   // The allocation: per value of the second parameter, bracket and bisect.
@@ -90,7 +88,7 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
     int refinement_runs = 0;
   };
   std::vector<Allocation> allocations;
-  if (sweep.target && !progress.interrupted()) {
+  if (sweep.target) {
     const SweepTarget& target = *sweep.target;
     for (std::size_t row = 0; row < grid.size(); ++row) {
       Allocation a;
@@ -114,8 +112,7 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
         double lo = curve[k - 1].first, hi = curve[k].first;
         double c_lo = curve[k - 1].second, c_hi = curve[k].second;
         const double tolerance = target.tolerance > 0 ? target.tolerance : 0.01 * (hi - lo);
-        while (hi - lo > tolerance && a.refinement_runs < target.max_refinements &&
-               !progress.interrupted()) {
+        while (hi - lo > tolerance && a.refinement_runs < target.max_refinements) {
           const double mid = 0.5 * (lo + hi);
           std::vector<double> values = {mid};
           if (two) values.push_back(second[row]);
@@ -145,8 +142,6 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
   StudyOutcome outcome;
   outcome.samples_done = progress.done();
   outcome.samples_total = progress.total();
-  outcome.interrupted = progress.interrupted();
-  if (outcome.interrupted) return outcome;
 
   ReportWriter writer(study, options.output_directory);
   {

@@ -39,6 +39,7 @@ void StudyProgress::Finished(const RunSummary& run) {
   total_run_.wall_seconds += run.wall_seconds;
   total_run_.threads = run.threads;
   total_run_.interrupted = interrupted_;
+  if (interrupted_) throw StudyInterrupted{done_, total_};
 }
 
 namespace {

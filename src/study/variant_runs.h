@@ -40,8 +40,17 @@ struct VariantResult {
   std::vector<std::vector<double>> values;
 };
 
+// Thrown when a run of a study was interrupted: the study stops there,
+// whatever analysis would come next, and RunStudy reports the interrupt
+// (nothing is written).
+struct StudyInterrupted {
+  std::int64_t samples_done = 0;
+  std::int64_t samples_total = 0;
+};
+
 // Counts samples across the runs of a study, for one progress line and for
-// stopping all of them at an interrupt.
+// stopping all of them at an interrupt: Finished() throws StudyInterrupted
+// after an interrupted run.
 class StudyProgress {
  public:
   StudyProgress(const StudyRunOptions& options, std::int64_t total)
@@ -51,7 +60,6 @@ class StudyProgress {
   std::int64_t done() const { return done_; }
   std::int64_t total() const { return total_; }
   void AddToTotal(std::int64_t more) { total_ += more; }
-  bool interrupted() const { return interrupted_; }
   // All runs so far: samples, summed wall time, threads.
   RunSummary Total() const { return total_run_; }
 

@@ -28,7 +28,8 @@ TEST_F(RunCommandTest, WritesEveryReportWithHeadersAndUnits) {
   const auto result =
       RunPosebudget("run " + kBaseline + " --samples 40 --quiet --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.out.find("reports in " + out.string()), std::string::npos) << result.out;
+  EXPECT_EQ(result.out, "");  // --quiet: nothing on success
+  EXPECT_EQ(result.err, "");
   for (const std::string& name : kCsvReports) {
     const std::vector<CsvRow> rows = ReadCsvFile((out / name).string());
     ASSERT_GT(rows.size(), 1u) << name;
@@ -77,22 +78,25 @@ TEST_F(RunCommandTest, DefaultFolderIsReportsStudyName) {
   EXPECT_TRUE(fs::exists(directory_ / "reports" / "baseline" / "summary.csv"));
 }
 
-// SIGINT mid-run: the run stops, says so, exits 130 and leaves the folder
-// as it was (an earlier run's reports are not touched, nothing new appears).
+// SIGINT or SIGTERM mid-run: the run stops, says so, exits 128 + signal
+// and leaves the folder as it was (an earlier run's reports are not
+// touched, nothing new appears). The signal goes to the pid itself, once
+// the run has printed its start line. 50 million samples would take hours:
+// the run must stop promptly, however many are left.
 TEST_F(RunCommandTest, InterruptedRunWritesNothing) {
-  const fs::path out = directory_ / "out";
-  fs::create_directories(out);
-  testing::WriteWholeFile(out / "summary.csv", "earlier run\n");
-  const std::string command = "timeout --preserve-status -s INT 3 '" +
-                              std::string(POSEBUDGET_BINARY) + "' run " + kBaseline +
-                              " --samples 100000000 --out " + out.string() + " 2>'" +
-                              (directory_ / "err").string() + "'";
-  const int status = std::system(command.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
-  EXPECT_NE(ReadWholeFile(directory_ / "err").find("interrupted after"), std::string::npos);
-  EXPECT_EQ(ReadWholeFile(out / "summary.csv"), "earlier run\n");
-  EXPECT_EQ(std::distance(fs::directory_iterator(out), {}), 1);
+  for (const int signal : {SIGINT, SIGTERM}) {
+    const fs::path out = directory_ / ("out" + std::to_string(signal));
+    fs::create_directories(out);
+    testing::WriteWholeFile(out / "summary.csv", "earlier run\n");
+    const auto result = testing::RunAndSignalWhen(
+        {"run", kBaseline, "--samples", "50000000", "--progress", "--out", out.string()},
+        "running monte_carlo study", signal);
+    EXPECT_EQ(result.exit_code, 128 + signal) << result.err;
+    EXPECT_NE(result.err.find("interrupted after"), std::string::npos) << result.err;
+    EXPECT_NE(result.err.find("no reports were written"), std::string::npos) << result.err;
+    EXPECT_EQ(ReadWholeFile(out / "summary.csv"), "earlier run\n");
+    EXPECT_EQ(std::distance(fs::directory_iterator(out), {}), 1);
+  }
 }
 
 TEST_F(RunCommandTest, HelpOnEverySubcommand) {

@@ -2,15 +2,20 @@
 // prints and its exit status. Header-only.
 #pragma once
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace posebudget::testing {
 
@@ -25,9 +30,9 @@ class TempDirectory {
  public:
   explicit TempDirectory(const std::string& prefix) {
     const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            (prefix + "_" + test->test_suite_name() + "_" + test->name() + "_" +
-             std::to_string(::getpid()));
+    path_ =
+        std::filesystem::temp_directory_path() / (prefix + "_" + test->test_suite_name() + "_" +
+                                                  test->name() + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -73,6 +78,53 @@ inline CommandResult RunPosebudget(const std::string& arguments,
   result.err = ReadWholeFile(err_file);
   std::filesystem::remove(out_file);
   std::filesystem::remove(err_file);
+  return result;
+}
+
+// Starts posebudget with `arguments` (no shell), waits until its stderr
+// shows `marker` (e.g. the start line of `run --progress`), then sends
+// `signal` once, to that pid only, and collects the rest. No sleep races the
+// start: the signal goes only after the process said it is running.
+// exit_code is the exit status, or 128 + the signal if it was killed.
+inline CommandResult RunAndSignalWhen(const std::vector<std::string>& arguments,
+                                      const std::string& marker, int signal) {
+  int err_pipe[2];
+  if (::pipe(err_pipe) != 0) return {};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(err_pipe[1], STDERR_FILENO);
+    ::close(err_pipe[0]);
+    ::close(err_pipe[1]);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, STDOUT_FILENO);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(POSEBUDGET_BINARY));
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(POSEBUDGET_BINARY, argv.data());
+    ::_exit(127);
+  }
+  ::close(err_pipe[1]);
+  CommandResult result;
+  bool signalled = false;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(err_pipe[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    result.err.append(buffer, static_cast<std::size_t>(n));
+    if (!signalled && result.err.find(marker) != std::string::npos) {
+      ::kill(pid, signal);
+      signalled = true;
+    }
+  }
+  ::close(err_pipe[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  result.exit_code = WIFEXITED(status)     ? WEXITSTATUS(status)
+                     : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
+                                           : -1;
+  if (!signalled) result.err += "\n[test: the marker never appeared; no signal was sent]";
   return result;
 }
 
