@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace posebudget {
@@ -40,6 +41,33 @@ std::string FormatAtResolution(double value, double resolution) {
     if (text.back() == '.') text.pop_back();
   }
   return text == "-0" ? "0" : text;
+}
+
+double RoundToSignificant(double value, int digits) {
+  if (!std::isfinite(value) || value == 0.0) return value;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*e", std::clamp(digits, 1, 17) - 1, value);
+  return std::strtod(buffer, nullptr);
+}
+
+double RoundToResolution(double value, double resolution) {
+  if (!std::isfinite(value) || !(resolution > 0)) return value;
+  const int decimals = static_cast<int>(std::lround(-std::log10(resolution)));
+  char buffer[400];
+  if (decimals >= 0) {
+    std::snprintf(buffer, sizeof buffer, "%.*f", std::min(decimals, 300), value);
+    return std::strtod(buffer, nullptr);
+  }
+  const double step = std::pow(10.0, -decimals);
+  return std::round(value / step) * step;
+}
+
+std::string FormatAgainst(double value, double threshold, int digits) {
+  std::string text = FormatFixed(value, digits);
+  for (int d = digits; d < 12 && value != threshold && text == FormatFixed(threshold, d);) {
+    text = FormatFixed(value, ++d);
+  }
+  return text;
 }
 
 bool ParseNumber(const std::string& text, double* value) {

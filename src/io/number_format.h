@@ -17,6 +17,18 @@ std::string FormatAtResolution(double value, double resolution);
 // Fixed notation with `digits` after the point, for human-readable output.
 std::string FormatFixed(double value, int digits);
 
+// The double nearest to `value` rounded to `digits` significant decimal
+// digits: computed grid points (a range's steps, a bisection's midpoints)
+// then print as the decimals they stand for (0.15, not 0.15000000000000002).
+double RoundToSignificant(double value, int digits);
+// `value` rounded to a multiple of `resolution` (a power of ten), as the
+// nearest double to that decimal.
+double RoundToResolution(double value, double resolution);
+// Fixed notation with at least `digits` decimals, and more where needed so
+// that the text never shows `value` equal to `threshold` when it is not
+// (99.7255 against 99.73 prints 99.725, not 99.73). At most 12 decimals.
+std::string FormatAgainst(double value, double threshold, int digits);
+
 // Parses a whole field as a finite double ('.' decimals, optional exponent).
 // Returns false on anything else (empty, trailing text, nan, inf).
 bool ParseNumber(const std::string& text, double* value);

@@ -214,6 +214,43 @@ std::string TopContributors(const Study& study, const BudgetAnalysis& a) {
     }
     out << "\n";
   }
+  out << "how to read them: the total index ST is the share of the drilled error's variance "
+         "that involves the group,\n  interactions included (what perfect control of it would "
+         "remove); var_share_pct in budget.csv is\n  the variance with only this group on, as "
+         "a share of the sum (the linear, 3DCS-style stack-up).\n  They disagree because the "
+         "loop's stop rule couples the sources: rank by ST.\n";
+  // Removing a source can make the drilled hole worse: with a smaller
+  // open-loop error the loop accepts more holes at the first look and
+  // corrects less. Worth saying whenever the data show it.
+  const HoleCounts all = a.all_on.statistics.PanelCounts();
+  const double all_pct = all.attempts > 0 ? 100.0 * all.conforming / all.attempts : 0.0;
+  for (std::size_t o = 0; o < budget.metrics.size(); ++o) {
+    const Metric metric = budget.metrics[o];
+    const MetricStatistics& with = a.all_on.statistics.Panel(Stage::kCompensated, metric);
+    if (with.count() == 0) continue;
+    const double p95_with = with.Quantile(0.95);
+    for (std::size_t g = 0; g < budget.group_names.size(); ++g) {
+      const MetricStatistics& without = a.without[g].Panel(Stage::kCompensated, metric);
+      if (without.count() == 0) continue;
+      const double p95_without = without.Quantile(0.95);
+      // Worse beyond the two quantiles' resolution (one bin each) and by
+      // more than 1 %, with fewer holes within every limit as well: a
+      // finding, not sampling noise of two nearly equal runs.
+      const double resolution =
+          with.histogram().ResolutionAt(p95_with) + without.histogram().ResolutionAt(p95_without);
+      const HoleCounts counts = a.without[g].PanelCounts();
+      const double pct = counts.attempts > 0 ? 100.0 * counts.conforming / counts.attempts : 0.0;
+      if (p95_without - p95_with <= std::max(resolution, 0.01 * p95_with) || pct >= all_pct) {
+        continue;
+      }
+      out << "note: without " << budget.group_names[g] << " the panel p95 of " << MetricName(metric)
+          << " is worse, " << FormatFixed(p95_without, 4) << " against " << FormatFixed(p95_with, 4)
+          << " " << MetricUnit(metric) << " with it (holes within every limit "
+          << FormatAgainst(pct, all_pct, 2) << " % against " << FormatAgainst(all_pct, pct, 2)
+          << " %):\n  with a smaller open-loop error the loop corrects less, and the "
+             "remaining sources reach the hole\n";
+    }
+  }
   return out.str();
 }
 

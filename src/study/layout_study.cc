@@ -249,7 +249,8 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   loo.Header({"layout", "removed_hole", "metric", "unit", "usable", "p95", "p95_change",
               "p95_change_ci_lo", "p95_change_ci_hi"});
   sens.Header({"layout", "hole_id", "direction", "direction_x", "direction_y", "direction_z",
-               "metric", "unit", "step_mm", "p95_minus", "p95_plus", "dp95_per_mm"});
+               "metric", "unit", "step_mm", "p95_minus", "p95_plus", "dp95_dmove",
+               "dp95_dmove_unit", "resolved"});
   for (std::size_t l = 0; l < runs.size(); ++l) {
     const LayoutVariant& layout = settings.layouts[l];
     for (std::size_t r = 0; settings.leave_one_out && r < layout.holes.size(); ++r) {
@@ -287,13 +288,16 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
       OrthonormalBasis(layout.holes[r].normal, &directions[0], &directions[1]);
       for (int d = 0; d < 2; ++d) {
         double p95[2][8] = {};
+        double resolution[2][8] = {};
         for (int sign = 0; sign < 2; ++sign) {
           std::vector<ReferenceHole> moved = layout.holes;
           moved[r].position_mm += (sign ? step : -step) * directions[d];
           const LayoutRun run = RunLayout(study, ik, moved, {}, progress);
           for (std::size_t m = 0; m < metrics && m < 8; ++m) {
-            p95[sign][m] = run.result.statistics.Panel(Stage::kCompensated, settings.metrics[m])
-                               .Quantile(0.95);
+            const MetricStatistics& s =
+                run.result.statistics.Panel(Stage::kCompensated, settings.metrics[m]);
+            p95[sign][m] = s.Quantile(0.95);
+            resolution[sign][m] = s.histogram().ResolutionAt(p95[sign][m]);
           }
         }
         for (std::size_t m = 0; m < metrics && m < 8; ++m) {
@@ -301,10 +305,21 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
           sens.Text(layout.name).Text(layout.holes[r].id).Text(d == 0 ? "u" : "v");
           sens.Number(directions[d].x()).Number(directions[d].y()).Number(directions[d].z());
           sens.Text(MetricName(metric)).Text(MetricUnit(metric)).Number(step);
-          // Histogram quantiles: printed to the resolution they have.
-          const double resolution = study.resolution.For(metric).bin_width / 100.0;
-          sens.NumberAtResolution(p95[0][m], resolution).NumberAtResolution(p95[1][m], resolution);
-          sens.Number((p95[1][m] - p95[0][m]) / (2 * step));
+          // Histogram quantiles are exact to one bin each, printed to 1/100
+          // of it. Their difference is resolved only when it exceeds the two
+          // bins' error; below that the slope is reported as unresolved.
+          sens.NumberAtResolution(p95[0][m], resolution[0][m] / 100.0)
+              .NumberAtResolution(p95[1][m], resolution[1][m] / 100.0);
+          const double change = p95[1][m] - p95[0][m];
+          const bool resolved = std::abs(change) > resolution[0][m] + resolution[1][m];
+          if (resolved) {
+            sens.NumberAtResolution(
+                change / (2 * step),
+                std::min(resolution[0][m], resolution[1][m]) / 100.0 / (2 * step));
+          } else {
+            sens.Empty();
+          }
+          sens.Text(std::string(MetricUnit(metric)) + "/mm").Text(resolved ? "true" : "false");
           sens.EndRow();
         }
       }

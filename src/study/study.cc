@@ -239,7 +239,9 @@ void ReadSweep(const ConfigReader& s, const ConfigNode& tree, SweepSettings* swe
         const double to = r.Number("to");
         const int steps = static_cast<int>(r.Integer("steps", InRange(2, 1000)));
         for (int i = 0; i < steps; ++i)
-          parameter.values.push_back(from + (to - from) * i / (steps - 1));
+          // Rounded to 12 significant digits: the grid points are the
+          // decimals the user means, not their binary neighbours.
+          parameter.values.push_back(RoundToSignificant(from + (to - from) * i / (steps - 1), 12));
       });
     }
     if (parameter.values.empty()) p.Fail("values", "at least one value is needed");

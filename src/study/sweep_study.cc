@@ -112,8 +112,12 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
         double lo = curve[k - 1].first, hi = curve[k].first;
         double c_lo = curve[k - 1].second, c_hi = curve[k].second;
         const double tolerance = target.tolerance > 0 ? target.tolerance : 0.01 * (hi - lo);
+        // Midpoints on a decimal grid ten times finer than the tolerance,
+        // so that every value run is a decimal a user can type again.
+        const double grid = std::pow(10.0, std::floor(std::log10(tolerance)) - 1);
         while (hi - lo > tolerance && a.refinement_runs < target.max_refinements) {
-          const double mid = 0.5 * (lo + hi);
+          const double mid = RoundToResolution(0.5 * (lo + hi), grid);
+          if (mid <= lo || mid >= hi) break;
           std::vector<double> values = {mid};
           if (two) values.push_back(second[row]);
           const double c = Conformance(RunPoint(study, values, progress), target);
@@ -214,10 +218,10 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
               << " %: ";
       if (a.largest_meeting) {
         summary << FormatNumber(*a.largest_meeting) << " ("
-                << FormatFixed(*a.conformance_meeting, 2) << " %)";
+                << FormatAgainst(*a.conformance_meeting, target.conformance_pct, 2) << " %)";
         if (a.first_failing) {
           summary << ", fails at " << FormatNumber(*a.first_failing) << " ("
-                  << FormatFixed(*a.conformance_failing, 2) << " %)";
+                  << FormatAgainst(*a.conformance_failing, target.conformance_pct, 2) << " %)";
         }
       } else {
         summary << "none";

@@ -85,3 +85,29 @@ TEST(NumberFormat, FixedHasNoNegativeZero) {
 
 }  // namespace
 }  // namespace posebudget
+
+namespace posebudget {
+namespace {
+
+TEST(NumberFormat, GridPointsPrintAsTheDecimalsTheyStandFor) {
+  // 0.05 + 0.25 * 2 / 5 is 0.15000000000000002 in binary arithmetic.
+  const double step = 0.05 + 0.25 * 2 / 5;
+  EXPECT_NE(FormatNumber(step), "0.15");
+  EXPECT_EQ(FormatNumber(RoundToSignificant(step, 12)), "0.15");
+  EXPECT_EQ(FormatNumber(RoundToSignificant(0.1 + 0.2, 12)), "0.3");
+  EXPECT_EQ(FormatNumber(RoundToSignificant(-123456.7890123456, 6)), "-123457");
+  EXPECT_EQ(FormatNumber(RoundToResolution(0.5 * (0.1625 + 0.175), 1e-4)), "0.1688");
+  EXPECT_EQ(FormatNumber(RoundToResolution(1234.5678, 0.01)), "1234.57");
+  EXPECT_EQ(RoundToSignificant(0.0, 12), 0.0);
+}
+
+TEST(NumberFormat, AComparisonIsNeverContradictedByRounding) {
+  // 99.7255 % failed a 99.73 % target: it must not print as 99.73.
+  EXPECT_EQ(FormatAgainst(99.7255, 99.73, 2), "99.725");  // 99.72549999... in binary
+  EXPECT_EQ(FormatAgainst(99.7299999, 99.73, 2), "99.7299999");
+  EXPECT_EQ(FormatAgainst(99.80, 99.73, 2), "99.80");
+  EXPECT_EQ(FormatAgainst(99.73, 99.73, 2), "99.73");
+}
+
+}  // namespace
+}  // namespace posebudget
