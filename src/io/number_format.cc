@@ -14,14 +14,29 @@ std::string FormatNumber(double value) {
     throw std::logic_error("a non-finite number reached a report");
   }
   if (value == 0.0) return "0";  // also maps -0 to 0
-  // Shortest round-trip digits; plain decimals over the range reports use
-  // (0.0001, not 1e-04), scientific only for very small or large values.
+  // 15 significant digits: every digit a double carries reliably, without
+  // the binary tails of the 16th and 17th (0.090625, not
+  // 0.09062500000000001). Plain decimals over the range reports use (0.0001,
+  // not 1e-04), scientific only for very small or large values.
   char buffer[400];
   const double magnitude = std::abs(value);
-  const std::chars_format format =
-      magnitude >= 1e-5 && magnitude < 1e15 ? std::chars_format::fixed : std::chars_format::general;
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, format);
-  return std::string(buffer, result.ptr);
+  if (magnitude >= 1e-5 && magnitude < 1e15) {
+    const int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
+    std::snprintf(buffer, sizeof buffer, "%.*f", std::max(0, kSignificantDigits - 1 - exponent),
+                  value);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.*g", kSignificantDigits, value);
+  }
+  std::string text = buffer;
+  const std::size_t exponent_at = text.find_first_of("eE");
+  std::string mantissa = text.substr(0, exponent_at);
+  const std::string exponent = exponent_at == std::string::npos ? "" : text.substr(exponent_at);
+  if (mantissa.find('.') != std::string::npos) {
+    mantissa.erase(mantissa.find_last_not_of('0') + 1);
+    if (mantissa.back() == '.') mantissa.pop_back();
+  }
+  text = mantissa + exponent;
+  return text == "-0" ? "0" : text;
 }
 
 std::string FormatFixed(double value, int digits) {

@@ -1,14 +1,16 @@
-// Numbers as reports print them: the shortest text that reads back to the
-// same double ("full precision" without noise digits), '.' as the decimal
-// mark whatever the locale.
+// Numbers as reports print them: 15 significant digits at most, without
+// trailing zeros, '.' as the decimal mark whatever the locale.
 #pragma once
 
 #include <string>
 
 namespace posebudget {
 
-// Shortest round-trip representation. Precondition: `value` is finite
-// (a report never carries NaN; callers check before).
+// Significant digits of FormatNumber.
+constexpr int kSignificantDigits = 15;
+// `value` to 15 significant digits, trailing zeros dropped: full precision
+// without binary-float tails. Precondition: `value` is finite (a report
+// never carries NaN; callers check before).
 std::string FormatNumber(double value);
 // A value known only to `resolution` (e.g. a histogram quantile): fixed
 // notation with the decimals the resolution needs, trailing zeros dropped,

@@ -58,11 +58,17 @@ TEST(NumberFormat, ShortestRoundTripAndDotDecimals) {
   EXPECT_EQ(FormatNumber(0.0001), "0.0001");  // plain decimals in the usual range
   EXPECT_EQ(FormatNumber(123456.5), "123456.5");
   EXPECT_EQ(FormatNumber(2.5e-7), "2.5e-07");
-  for (double x : {1.0 / 3.0, 2.0 / 7.0 * 1e5, -123.456e-7}) {
+  // 15 significant digits: within 5e-15 relative of the value, and no
+  // binary tails.
+  for (double x : {1.0 / 3.0, 2.0 / 7.0 * 1e5, -123.456e-7, 0.016124490000000557}) {
     double back = 0.0;
     ASSERT_TRUE(ParseNumber(FormatNumber(x), &back));
-    EXPECT_EQ(back, x);
+    EXPECT_NEAR(back, x, 5e-15 * std::abs(x)) << FormatNumber(x);
   }
+  EXPECT_EQ(FormatNumber(1.0 / 3.0), "0.333333333333333");
+  EXPECT_EQ(FormatNumber(0.09062500000000001), "0.090625");
+  EXPECT_EQ(FormatNumber(1e20), "1e+20");
+  EXPECT_EQ(FormatNumber(-2.5e-300), "-2.5e-300");
   std::setlocale(LC_ALL, "C");
   EXPECT_THROW(FormatNumber(NAN), std::logic_error);
 }
@@ -92,8 +98,8 @@ namespace {
 TEST(NumberFormat, GridPointsPrintAsTheDecimalsTheyStandFor) {
   // 0.05 + 0.25 * 2 / 5 is 0.15000000000000002 in binary arithmetic.
   const double step = 0.05 + 0.25 * 2 / 5;
-  EXPECT_NE(FormatNumber(step), "0.15");
-  EXPECT_EQ(FormatNumber(RoundToSignificant(step, 12)), "0.15");
+  EXPECT_NE(step, 0.15);
+  EXPECT_EQ(RoundToSignificant(step, 12), 0.15);
   EXPECT_EQ(FormatNumber(RoundToSignificant(0.1 + 0.2, 12)), "0.3");
   EXPECT_EQ(FormatNumber(RoundToSignificant(-123456.7890123456, 6)), "-123457");
   EXPECT_EQ(FormatNumber(RoundToResolution(0.5 * (0.1625 + 0.175), 1e-4)), "0.1688");
