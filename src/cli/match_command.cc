@@ -1,6 +1,7 @@
 // posebudget match: best-fit measured points to nominal ones and print the
 // deviation, for the shop floor.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -8,6 +9,7 @@
 #include "cli/commands.h"
 #include "io/csv.h"
 #include "io/input_error.h"
+#include "io/input_file.h"
 #include "io/number_format.h"
 #include "io/point_file.h"
 #include "metrology/point_match.h"
@@ -36,6 +38,10 @@ Vec3 ParsePoint(const std::string& text) {
     const std::string field = text.substr(start, last ? std::string::npos : comma - start);
     if (!ParseNumber(field, &p[axis])) {
       throw InputError("--at: '" + field + "' is not a number (expected X,Y,Z in mm)");
+    }
+    if (std::abs(p[axis]) > kMaxLengthMm) {
+      throw InputError("--at: '" + field + "' is outside +-" + FormatNumber(kMaxLengthMm) +
+                       " mm (1 km), the range of a coordinate");
     }
     start = comma + 1;
   }

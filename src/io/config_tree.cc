@@ -1,13 +1,16 @@
 #include "io/config_tree.h"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
+#include "io/input_file.h"
 #include "io/json_writer.h"
 #include "io/number_format.h"
 
@@ -21,6 +24,111 @@ SourceMark MarkOf(const YAML::Mark& mark, const std::shared_ptr<const std::strin
   m.column = mark.column >= 0 ? mark.column + 1 : 0;
   return m;
 }
+
+// Counts the values a document holds once every alias is expanded, from the
+// parser's events and before any tree is built: yaml-cpp shares an aliased
+// node, but the ConfigNode tree copies it, so ten nested lists of ten
+// aliases each (a 1 KB "alias bomb") would become 10^10 nodes. The count
+// stops at the first alias (or value) that passes the limit, and names it.
+class ExpansionCounter : public YAML::EventHandler {
+ public:
+  explicit ExpansionCounter(std::shared_ptr<const std::string> file) : file_(std::move(file)) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { Leaf(mark, anchor, 0); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string& value) override {
+    Leaf(mark, anchor, value.size());
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    const auto it = sizes_.find(anchor);
+    if (it == sizes_.end()) {
+      // The anchor is still open: the alias sits inside the node it names.
+      throw ConfigError(MarkOf(mark, file_), "",
+                        "alias *" + Name(anchor) + " refers to a node that contains it (a cycle)");
+    }
+    Add(mark, it->second, "alias *" + Name(anchor));
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    Open(mark, anchor);
+  }
+  void OnSequenceEnd() override { Close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    Open(mark, anchor);
+  }
+  void OnMapEnd() override { Close(); }
+  void OnAnchor(const YAML::Mark&, const std::string& name) override { pending_name_ = name; }
+
+ private:
+  struct Size {
+    std::size_t nodes = 0;
+    std::size_t bytes = 0;
+  };
+  struct Open_ {
+    YAML::anchor_t anchor;
+    Size size;
+  };
+
+  std::string Name(YAML::anchor_t anchor) const {
+    const auto it = names_.find(anchor);
+    return it != names_.end() ? it->second : std::to_string(anchor);
+  }
+  void Remember(YAML::anchor_t anchor) {
+    if (anchor == YAML::NullAnchor) return;
+    names_[anchor] = pending_name_;
+    pending_name_.clear();
+  }
+  void Leaf(const YAML::Mark& mark, YAML::anchor_t anchor, std::size_t bytes) {
+    Remember(anchor);
+    const Size size{1, bytes};
+    if (anchor != YAML::NullAnchor) sizes_[anchor] = size;
+    Add(mark, size, "this value");
+  }
+  void Open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    Remember(anchor);
+    Add(mark, Size{1, 0}, "this value");
+    if (anchor != YAML::NullAnchor) anchored_.push_back(open_.size());
+    open_.push_back({anchor, Size{1, 0}});
+  }
+  void Close() {
+    const Open_ done = open_.back();
+    open_.pop_back();
+    if (done.anchor != YAML::NullAnchor) {
+      anchored_.pop_back();
+      sizes_[done.anchor] = done.size;
+    }
+  }
+  // Adds `size` to the document and to every open anchored node (each of
+  // which an alias may later copy whole).
+  void Add(const YAML::Mark& mark, Size size, const std::string& what) {
+    total_.nodes += size.nodes;
+    total_.bytes += size.bytes;
+    if (total_.nodes > kMaxConfigValues || total_.bytes > kMaxConfigTextBytes) {
+      throw ConfigError(
+          MarkOf(mark, file_), "",
+          what + " expands the configuration past " +
+              (total_.nodes > kMaxConfigValues
+                   ? std::to_string(kMaxConfigValues) + " values"
+                   : std::to_string(kMaxConfigTextBytes >> 20) + " MiB of text") +
+              ", the limit for a configuration (YAML aliases are copied where they are used)");
+    }
+    for (const std::size_t i : anchored_) {
+      open_[i].size.nodes += size.nodes;
+      open_[i].size.bytes += size.bytes;
+    }
+  }
+
+  std::shared_ptr<const std::string> file_;
+  std::vector<Open_> open_;
+  std::vector<std::size_t> anchored_;  // indices into open_ of the anchored nodes
+  std::map<YAML::anchor_t, Size> sizes_;
+  std::map<YAML::anchor_t, std::string> names_;
+  std::string pending_name_;
+  Size total_;
+};
 
 ConfigNode Convert(const YAML::Node& node, const std::shared_ptr<const std::string>& file) {
   ConfigNode out;
@@ -133,6 +241,10 @@ ConfigNode ParseConfigText(const std::string& text, const std::string& file_name
   const auto file = std::make_shared<const std::string>(file_name);
   YAML::Node root;
   try {
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    ExpansionCounter counter(file);
+    parser.HandleNextDocument(counter);  // YAML::Load reads the first document too
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(MarkOf(e.mark, file), "", "YAML syntax error: " + e.msg);
@@ -143,18 +255,57 @@ ConfigNode ParseConfigText(const std::string& text, const std::string& file_name
 }
 
 ConfigNode LoadConfigFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::string content, problem;
+  if (!ReadInputFile(path, &content, &problem)) {
     throw ConfigError(SourceMark{std::make_shared<const std::string>(path), 0, 0}, "",
-                      "cannot open file");
+                      "cannot open file: " + problem);
   }
-  std::ostringstream content;
-  content << in.rdbuf();
-  return ParseConfigText(content.str(), path);
+  return ParseConfigText(content, path);
 }
 
 void MergeConfig(ConfigNode* base, const ConfigNode& overlay,
                  const std::function<bool(const ConfigNode&)>& replace_whole) {
+  MergeConfig(base, overlay, replace_whole, {}, "");
+}
+
+namespace {
+
+void RemoveKey(ConfigNode* map, const std::string& key) {
+  map->entries.erase(
+      std::remove_if(map->entries.begin(), map->entries.end(),
+                     [&](const std::pair<std::string, ConfigNode>& e) { return e.first == key; }),
+      map->entries.end());
+}
+
+// Drops from `base` what `overlay` replaces by naming an alternative.
+void ApplyAlternatives(ConfigNode* base, const ConfigNode& overlay, const AlternativeKeys& rule) {
+  auto names_any = [&](const std::vector<std::string>& keys) {
+    for (const std::string& key : keys)
+      if (overlay.Find(key)) return true;
+    return false;
+  };
+  for (std::size_t c = 0; c < rule.choices.size(); ++c) {
+    if (!names_any(rule.choices[c])) continue;
+    for (std::size_t other = 0; other < rule.choices.size(); ++other) {
+      if (other == c) continue;
+      for (const std::string& key : rule.choices[other])
+        if (!overlay.Find(key)) RemoveKey(base, key);
+    }
+  }
+  if (rule.selector.empty()) return;
+  const ConfigNode* set = overlay.Find(rule.selector);
+  const ConfigNode* was = base->Find(rule.selector);
+  const bool changed = set && (!was || was->kind != set->kind || was->scalar != set->scalar);
+  if (!changed) return;
+  for (const std::string& key : rule.dependents)
+    if (!overlay.Find(key)) RemoveKey(base, key);
+}
+
+}  // namespace
+
+void MergeConfig(ConfigNode* base, const ConfigNode& overlay,
+                 const std::function<bool(const ConfigNode&)>& replace_whole,
+                 const std::vector<AlternativeKeys>& alternatives, const std::string& path) {
   if (base->kind != ConfigNode::Kind::kMap || overlay.kind != ConfigNode::Kind::kMap ||
       (replace_whole && replace_whole(overlay))) {
     const SourceMark key_mark = base->key_mark;
@@ -162,9 +313,12 @@ void MergeConfig(ConfigNode* base, const ConfigNode& overlay,
     if (key_mark.line > 0 && base->key_mark.line == 0) base->key_mark = key_mark;
     return;
   }
+  for (const AlternativeKeys& rule : alternatives)
+    if (rule.map_path == path) ApplyAlternatives(base, overlay, rule);
   for (const auto& [key, value] : overlay.entries) {
     if (ConfigNode* existing = base->Find(key)) {
-      MergeConfig(existing, value, replace_whole);
+      MergeConfig(existing, value, replace_whole, alternatives,
+                  path.empty() ? key : path + "." + key);
     } else {
       base->entries.emplace_back(key, value);
     }
@@ -211,6 +365,9 @@ std::string ConfigToJson(const ConfigNode& node, int indent) {
 std::string NumberRule::Describe() const {
   std::string text = integer ? "an integer" : "a number";
   if (min && max) return text + " in [" + FormatNumber(*min) + ", " + FormatNumber(*max) + "]";
+  if (greater_than && max) {
+    return text + " in (" + FormatNumber(*greater_than) + ", " + FormatNumber(*max) + "]";
+  }
   if (min) return text + " >= " + FormatNumber(*min);
   if (greater_than) return text + " > " + FormatNumber(*greater_than);
   if (max) return text + " <= " + FormatNumber(*max);
@@ -241,6 +398,12 @@ NumberRule InRange(double min, double max) {
   NumberRule rule;
   rule.min = min;
   rule.max = max;
+  return rule;
+}
+
+NumberRule Within(double magnitude, NumberRule rule) {
+  rule.max = rule.max ? std::min(*rule.max, magnitude) : magnitude;
+  if (!rule.greater_than) rule.min = rule.min ? std::max(*rule.min, -magnitude) : -magnitude;
   return rule;
 }
 
@@ -494,6 +657,24 @@ void ConfigReader::ForEachMap(const std::string& key,
     read(reader, i);
     reader.Finish();
   }
+}
+
+int ConfigReader::Alternative(const std::vector<std::vector<std::string>>& choices) const {
+  int given = -1;
+  std::string given_key;
+  for (std::size_t c = 0; c < choices.size(); ++c) {
+    for (const std::string& key : choices[c]) {
+      if (!node_->Find(key)) continue;
+      if (given >= 0 && given != static_cast<int>(c)) {
+        Fail(key, "'" + key + "' and '" + given_key +
+                      "' are alternatives: give one of them (an override that names one "
+                      "replaces the other)");
+      }
+      given = static_cast<int>(c);
+      given_key = key;
+    }
+  }
+  return given;
 }
 
 void ConfigReader::Finish() const {

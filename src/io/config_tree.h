@@ -9,6 +9,7 @@
 // tree: that is the fully resolved study a manifest stores.
 #pragma once
 
+#include <cstddef>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -55,7 +56,17 @@ struct ConfigNode {
   static ConfigNode Sequence();
 };
 
-// Parses a YAML file; syntax errors and duplicate keys become ConfigErrors.
+// A configuration file holds at most this many values (scalars, lists and
+// maps) and this much scalar text once its YAML aliases are expanded: an
+// alias is copied wherever it is used, so a small file could otherwise
+// expand without bound. The largest shipped piece, the 55-hole wing panel,
+// holds about 1050 values (18 per drill hole): a workpiece of 10 000 holes
+// fits. At the limit a file takes about 350 MB and 6 s to read.
+constexpr std::size_t kMaxConfigValues = 200000;
+constexpr std::size_t kMaxConfigTextBytes = std::size_t{64} << 20;
+
+// Parses a YAML file; syntax errors, duplicate keys, an unreadable file
+// (with the reason) and a document past the limits above become ConfigErrors.
 ConfigNode LoadConfigFile(const std::string& path);
 ConfigNode ParseConfigText(const std::string& text, const std::string& file_name);
 
@@ -64,6 +75,26 @@ ConfigNode ParseConfigText(const std::string& text, const std::string& file_name
 // (a distribution written in an override replaces the piece's one).
 void MergeConfig(ConfigNode* base, const ConfigNode& overlay,
                  const std::function<bool(const ConfigNode&)>& replace_whole = nullptr);
+
+// Keys of one map that say the same thing in different ways. `choices` are
+// alternatives of each other (rp_mm, or position_mm; transverse, or
+// horizontal with vertical): a map gives keys of one choice only, and an
+// overlay that names a key of one choice removes the base's keys of every
+// other choice. A key in `dependents` applies only with the value of
+// `selector` (sigma_per_mpe with given_as: mpe): an overlay that changes the
+// selector's value removes them from the base unless it gives them too.
+struct AlternativeKeys {
+  std::string map_path;  // key path of the map, "errors.robot_repeatability"
+  std::vector<std::vector<std::string>> choices;
+  std::string selector;
+  std::vector<std::string> dependents;
+};
+
+// MergeConfig as above, applying `alternatives` to the maps they name;
+// `path` is the key path of `base` ("errors").
+void MergeConfig(ConfigNode* base, const ConfigNode& overlay,
+                 const std::function<bool(const ConfigNode&)>& replace_whole,
+                 const std::vector<AlternativeKeys>& alternatives, const std::string& path);
 
 // JSON text of a tree (scalars that parse as numbers or booleans are
 // written bare, others as strings); used for manifests and hashing.
@@ -82,6 +113,9 @@ NumberRule AtLeast(double min);
 NumberRule GreaterThan(double bound);
 NumberRule InRange(double min, double max);
 NumberRule IntegerAtLeast(double min);
+// `rule` narrowed to |value| <= magnitude (see io/input_limits.h): a
+// length of 1e300 mm is finite, but no cell has it and the fits overflow.
+NumberRule Within(double magnitude, NumberRule rule = {});
 
 class ConfigReader {
  public:
@@ -127,6 +161,11 @@ class ConfigReader {
   // The raw node of a required key; a ConfigError if it is missing (pointing
   // at a misspelt key when there is one).
   const ConfigNode& Required(const std::string& key) const { return Require(key); }
+
+  // Which of `choices` (sets of keys that are alternatives of each other,
+  // see AlternativeKeys) this map gives: its index, or -1 for none. A
+  // ConfigError if keys of two choices are both given.
+  int Alternative(const std::vector<std::vector<std::string>>& choices) const;
 
   // Rejects every key that no call above asked for, suggesting the nearest
   // known one. Call after reading everything.

@@ -1,8 +1,6 @@
 #include "io/csv.h"
 
-#include <fstream>
-#include <sstream>
-
+#include "io/input_file.h"
 #include "io/number_format.h"
 
 namespace posebudget {
@@ -128,11 +126,13 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
 }
 
 std::vector<CsvRow> ReadCsvFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CsvError(path, 0, "cannot open file");
-  std::ostringstream content;
-  content << in.rdbuf();
-  return ParseCsv(content.str(), path);
+  std::string content, problem;
+  if (!ReadInputFile(path, &content, &problem))
+    throw CsvError(path, 0, "cannot open file: " + problem);
+  // Spreadsheets on Windows start UTF-8 files with a byte-order mark.
+  static const std::string kUtf8Bom = "\xEF\xBB\xBF";
+  if (content.compare(0, kUtf8Bom.size(), kUtf8Bom) == 0) content.erase(0, kUtf8Bom.size());
+  return ParseCsv(content, path);
 }
 
 }  // namespace posebudget

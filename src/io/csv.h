@@ -48,7 +48,8 @@ class CsvError : public std::runtime_error {
 // Parses CSV text; blank lines are skipped. Throws CsvError (naming `file`
 // and the line) on an unterminated quote or text after a closing quote.
 std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file);
-// Reads and parses a file; throws CsvError if it cannot be read.
+// Reads and parses a file (a leading UTF-8 byte-order mark is skipped);
+// throws CsvError, with the reason, if it cannot be read.
 std::vector<CsvRow> ReadCsvFile(const std::string& path);
 
 }  // namespace posebudget

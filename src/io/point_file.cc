@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <map>
 
 #include "io/csv.h"
 #include "io/input_error.h"
+#include "io/input_file.h"
 #include "io/number_format.h"
 
 namespace posebudget {
@@ -69,8 +71,21 @@ std::vector<NamedPoint> ReadPointFile(const std::string& path) {
         throw InputError(where + kAxes[axis] + " of point '" + point.id + "' is not a number: '" +
                          row.fields[axis + 1] + "'");
       }
+      if (std::abs(point.position_mm[axis]) > kMaxLengthMm) {
+        throw InputError(where + kAxes[axis] + " of point '" + point.id + "' is " +
+                         Trim(row.fields[axis + 1]) + " mm, outside +-" +
+                         FormatNumber(kMaxLengthMm) +
+                         " mm (1 km): the best-fit squares coordinates, and beyond this it "
+                         "loses its precision or overflows");
+      }
     }
     points.push_back(point);
+  }
+  if (points.empty()) {
+    throw InputError(path + ": " +
+                     (rows.empty() ? std::string("the file is empty")
+                                   : std::string("the file has a header but no points")) +
+                     " (expected rows id,x,y,z in mm)");
   }
   return points;
 }

@@ -17,7 +17,9 @@ struct NamedPoint {
 
 // Throws InputError naming the file and line for: a row without exactly four
 // fields, an empty or duplicate id, a coordinate that is not a finite
-// number, or an unreadable file.
+// number or lies beyond kMaxCoordinateMm, a file without points (empty,
+// /dev/null), or an unreadable file (a directory, a symbolic-link loop, no
+// permission: with the reason). A leading UTF-8 byte-order mark is skipped.
 std::vector<NamedPoint> ReadPointFile(const std::string& path);
 
 }  // namespace posebudget

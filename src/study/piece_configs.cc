@@ -6,6 +6,7 @@
 
 #include "geometry/pose_math.h"
 #include "geometry/rigid_fit.h"
+#include "io/input_limits.h"
 #include "io/number_format.h"
 #include "robot/kinematic_errors.h"
 #include "study/robot_config.h"
@@ -15,6 +16,22 @@ namespace {
 
 const std::vector<std::string> kDistributionForms = {"normal", "uniform", "max",
                                                      "truncated_normal"};
+// Keys that are alternatives of each other (see AlternativeKeys).
+const std::vector<std::vector<std::string>> kTransverseKeys = {{"transverse"},
+                                                               {"horizontal", "vertical"}};
+const std::vector<std::vector<std::string>> kRepeatabilityKeys = {{"rp_mm"}, {"position_mm"}};
+
+// The largest magnitude of a distribution's parameters, from the unit its
+// key names (position_mm, alpha_deg, delta_k).
+double MagnitudeForUnitOf(const std::string& key) {
+  auto ends_with = [&](const std::string& suffix) {
+    return key.size() >= suffix.size() &&
+           key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (ends_with("_deg")) return kMaxAngleDeg;
+  if (ends_with("_k")) return kMaxTemperatureDeltaK;
+  return kMaxLengthMm;  // _mm, and any length-like key without a unit
+}
 
 Distribution ReadDistributionNode(const ConfigReader& parent, const std::string& key) {
   const ConfigNode* node = parent.Node(key);
@@ -29,17 +46,18 @@ Distribution ReadDistributionNode(const ConfigReader& parent, const std::string&
                 "{max: bound} or {truncated_normal: {sigma: s, bound: b}}");
   }
   const ConfigReader d = parent.Map(key);
+  const double magnitude = MagnitudeForUnitOf(key);
   Distribution result;
   if (d.Has("normal")) {
-    result = Distribution::Normal(d.Number("normal", AtLeast(0)));
+    result = Distribution::Normal(d.Number("normal", Within(magnitude, AtLeast(0))));
   } else if (d.Has("uniform")) {
-    result = Distribution::Uniform(d.Number("uniform", AtLeast(0)));
+    result = Distribution::Uniform(d.Number("uniform", Within(magnitude, AtLeast(0))));
   } else if (d.Has("max")) {
-    result = Distribution::Max(d.Number("max", AtLeast(0)));
+    result = Distribution::Max(d.Number("max", Within(magnitude, AtLeast(0))));
   } else if (d.Has("truncated_normal")) {
     d.ReadMap("truncated_normal", [&](const ConfigReader& t) {
-      const double sigma = t.Number("sigma", AtLeast(0));
-      const double bound = t.Number("bound", GreaterThan(0));
+      const double sigma = t.Number("sigma", Within(magnitude, AtLeast(0)));
+      const double bound = t.Number("bound", Within(magnitude, GreaterThan(0)));
       result = Distribution::TruncatedNormal(sigma, bound);
     });
   }
@@ -54,6 +72,14 @@ Pose ReadPoseKey(const ConfigReader& parent, const std::string& key) {
 }
 
 }  // namespace
+
+const std::vector<AlternativeKeys>& PieceAlternatives() {
+  static const std::vector<AlternativeKeys> alternatives = {
+      {"tracker.noise", kTransverseKeys, "given_as", {"sigma_per_mpe"}},
+      {"errors.robot_repeatability", kRepeatabilityKeys, "", {}},
+  };
+  return alternatives;
+}
 
 bool IsDistributionNode(const ConfigNode& node) {
   if (node.kind != ConfigNode::Kind::kMap || node.entries.empty()) return false;
@@ -96,14 +122,19 @@ Distribution ReadDistribution(const ConfigReader& parent, const std::string& key
 }
 
 Vec3 ReadPoint(const ConfigReader& parent, const std::string& key) {
-  const std::vector<double> v = parent.Numbers(key, 3);
+  const std::vector<double> v = parent.Numbers(key, 3, Within(kMaxLengthMm));
   return Vec3(v[0], v[1], v[2]);
 }
 
 Vec3 ReadDirection(const ConfigReader& parent, const std::string& key) {
-  const Vec3 v = ReadPoint(parent, key);
-  if (!(v.norm() > 1e-12)) parent.Fail(key, "a direction must not have zero length");
-  return v.normalized();
+  const std::vector<double> numbers = parent.Numbers(key, 3);
+  const Vec3 v(numbers[0], numbers[1], numbers[2]);
+  // Scaled by its largest component first: the norm of [1e300, 1e300,
+  // 1e300] overflows to inf (and of [1e-200, 0, 0] underflows to 0), while
+  // the scaled vector has a norm in [1, sqrt(3)] for any finite input.
+  const double largest = v.cwiseAbs().maxCoeff();
+  if (!(largest > 0.0)) parent.Fail(key, "a direction must not have zero length");
+  return (v / largest).normalized();
 }
 
 TrackerClass ReadTrackerClass(const ConfigReader& r) {
@@ -112,17 +143,21 @@ TrackerClass ReadTrackerClass(const ConfigReader& r) {
   tracker.source = r.String("source", "");
   r.ReadMap("noise", [&](const ConfigReader& n) {
     const std::string given_as = n.Choice("given_as", {"mpe", "sigma"});
-    const double factor = given_as == "mpe" ? n.Number("sigma_per_mpe", 0.5, GreaterThan(0)) : 1.0;
+    if (given_as != "mpe" && n.Has("sigma_per_mpe")) {
+      n.Fail("sigma_per_mpe", "applies only with given_as: mpe");
+    }
+    const double factor =
+        given_as == "mpe" ? n.Number("sigma_per_mpe", 0.5, InRange(1e-3, 10)) : 1.0;
     auto term = [&](const std::string& key) {
       DistanceDependentTerm t;
       n.ReadMap(key, [&](const ConfigReader& m) {
-        t.constant_um = factor * m.Number("constant_um", AtLeast(0));
-        t.per_m_um = factor * m.Number("per_m_um", 0.0, AtLeast(0));
+        t.constant_um = factor * m.Number("constant_um", Within(1e3 * kMaxLengthMm, AtLeast(0)));
+        t.per_m_um = factor * m.Number("per_m_um", 0.0, Within(1e3 * kMaxLengthMm, AtLeast(0)));
       });
       return t;
     };
     tracker.noise.range_sigma = term("range");
-    if (n.Has("transverse")) {
+    if (n.Alternative(kTransverseKeys) == 0) {
       tracker.noise.horizontal_sigma = tracker.noise.vertical_sigma = term("transverse");
     } else {
       tracker.noise.horizontal_sigma = term("horizontal");
@@ -137,9 +172,10 @@ EndEffectorDesign ReadEndEffector(const ConfigReader& r) {
   r.String("name");
   e.spindle_axis = ReadDirection(r, "spindle_axis");
   e.tool_tip_mm = ReadPoint(r, "tool_tip_mm");
-  e.tool_length_mm = r.Number("tool_length_mm", GreaterThan(0));
-  e.stick_out_mm = r.Number("calibration_stick_out_mm", GreaterThan(0));
-  e.gauge_radius_mm = r.Number("gauge_radius_mm", GreaterThan(0));
+  const NumberRule length = Within(kMaxLengthMm, GreaterThan(0));
+  e.tool_length_mm = r.Number("tool_length_mm", length);
+  e.stick_out_mm = r.Number("calibration_stick_out_mm", length);
+  e.gauge_radius_mm = r.Number("gauge_radius_mm", length);
   const ConfigNode* targets = r.Node("targets_mm");
   if (!targets || targets->kind != ConfigNode::Kind::kSequence || targets->items.size() < 3) {
     r.Fail("targets_mm", "expected a list of at least 3 target positions [x, y, z]");
@@ -244,7 +280,7 @@ void ReadCellLayout(const ConfigReader& r, CellDesign* cell) {
   cell->w_T_o = ReadPoseKey(r, "workpiece_placement");
 
   auto joints_deg = [](const ConfigReader& reader, const std::string& key) {
-    const std::vector<double> v = reader.Numbers(key, kRobotJoints);
+    const std::vector<double> v = reader.Numbers(key, kRobotJoints, Within(kMaxAngleDeg));
     Joints q;
     for (int i = 0; i < kRobotJoints; ++i) q[i] = DegToRad(v[i]);
     return q;
@@ -263,7 +299,8 @@ void ReadCellLayout(const ConfigReader& r, CellDesign* cell) {
         c.Choice("targets_in_tool", {"measured", "design"}, "measured") == "design";
     c.ReadMap("tool", [&](const ConfigReader& t) {
       plan.tool_station = station_of(t, "station");
-      plan.gauge_heights_mm = t.Numbers("gauge_heights_mm", -1, GreaterThan(0));
+      plan.gauge_heights_mm =
+          t.Numbers("gauge_heights_mm", -1, Within(kMaxLengthMm, GreaterThan(0)));
       plan.gauge_points_per_height =
           static_cast<int>(t.Integer("gauge_points_per_height", 6, IntegerAtLeast(1)));
       plan.gauge_sector_deg = t.Number("gauge_sector_deg", 150.0, InRange(10, 360));
@@ -274,7 +311,7 @@ void ReadCellLayout(const ConfigReader& r, CellDesign* cell) {
       }
     });
     c.ReadMap("flange", [&](const ConfigReader& f) {
-      plan.jog_steps_mm = f.Numbers("jog_steps_mm");
+      plan.jog_steps_mm = f.Numbers("jog_steps_mm", -1, Within(kMaxLengthMm));
       plan.rotation_steps_deg = f.Numbers("rotation_steps_deg", -1, InRange(-90, 90));
       plan.jog_target = static_cast<int>(f.Integer("jog_target", 0, IntegerAtLeast(0)));
       if (plan.jog_steps_mm.size() < 2) f.Fail("jog_steps_mm", "a line fit needs at least 2 jogs");
@@ -320,7 +357,8 @@ ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask) {
   section(ErrorSource::kReferenceHoles,
           [&](const ConfigReader& s) { m.reference_hole_mm = ReadDistribution(s, "position_mm"); });
   section(ErrorSource::kTracker, [&](const ConfigReader& s) {
-    m.tracker.in_situ_sigma_mm = s.Number("in_situ_sigma_mm", 0.0, AtLeast(0));
+    m.tracker.in_situ_sigma_mm =
+        s.Number("in_situ_sigma_mm", 0.0, Within(kMaxLengthMm, AtLeast(0)));
   });
   section(ErrorSource::kFitting, [&](const ConfigReader& s) {
     m.gauge_form_mm = ReadDistribution(s, "gauge_form_mm");
@@ -337,10 +375,10 @@ ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask) {
     m.robot_kinematics.beta_deg = ReadDistribution(s, "beta_deg", Distribution::Off());
   });
   section(ErrorSource::kRobotRepeatability, [&](const ConfigReader& s) {
-    if (s.Has("rp_mm")) {
+    if (s.Alternative(kRepeatabilityKeys) == 0) {
       // ISO 9283 RP as a data sheet gives it, converted to a per-axis sigma.
-      m.robot_repeatability.position_mm =
-          Distribution::Normal(RepeatabilitySigmaFromRpMm(s.Number("rp_mm", AtLeast(0))));
+      m.robot_repeatability.position_mm = Distribution::Normal(
+          RepeatabilitySigmaFromRpMm(s.Number("rp_mm", Within(kMaxLengthMm, AtLeast(0)))));
     } else {
       m.robot_repeatability.position_mm = ReadDistribution(s, "position_mm");
     }
@@ -354,8 +392,9 @@ ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask) {
   section(ErrorSource::kTemperature, [&](const ConfigReader& s) {
     TemperatureModel& t = m.temperature;
     t.delta_k = ReadDistribution(s, "delta_k");
-    t.frame_expansion_per_k = s.Number("frame_expansion_per_k", 11.7e-6, AtLeast(0));
-    t.workpiece_expansion_per_k = s.Number("workpiece_expansion_per_k", 23.1e-6, AtLeast(0));
+    const NumberRule expansion = Within(kMaxExpansionPerK, AtLeast(0));
+    t.frame_expansion_per_k = s.Number("frame_expansion_per_k", 11.7e-6, expansion);
+    t.workpiece_expansion_per_k = s.Number("workpiece_expansion_per_k", 23.1e-6, expansion);
     t.transfer_scale_compensation = s.Boolean("transfer_scale_compensation", false);
     t.workpiece_scale_compensation = s.Boolean("workpiece_scale_compensation", false);
   });

@@ -25,8 +25,16 @@ bool IsDistributionNode(const ConfigNode& node);
 Distribution ReadDistribution(const ConfigReader& parent, const std::string& key,
                               const Distribution& fallback);
 
-// A unit vector written as [x, y, z] (normalised; zero length rejected).
+// The keys of the pieces that are alternatives of each other, for
+// MergeConfig: rp_mm or position_mm in errors.robot_repeatability,
+// transverse or horizontal + vertical in tracker.noise (and sigma_per_mpe,
+// which applies only with given_as: mpe).
+const std::vector<AlternativeKeys>& PieceAlternatives();
+// A unit vector written as [x, y, z], any finite length but zero
+// (normalised after scaling by its largest component, so that no length
+// overflows).
 Vec3 ReadDirection(const ConfigReader& parent, const std::string& key);
+// A position in mm, each coordinate within +-kMaxLengthMm.
 Vec3 ReadPoint(const ConfigReader& parent, const std::string& key);
 
 struct TrackerClass {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <set>
 
+#include "io/input_file.h"
 #include "io/number_format.h"
 #include "simulation/sample_simulator.h"
 #include "statistics/exact_moments.h"
@@ -24,16 +25,21 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
                      ConfigNode* files) {
   const ConfigNode* node = study.Node(key);
   if (!node) study.Fail(key, "missing required piece (a file path or a map)");
-  auto load = [&](const ConfigNode& path_node) {
-    const fs::path path = directory / path_node.scalar;
-    if (!fs::exists(path)) {
-      throw ConfigError(path_node.mark, study.KeyPath(key),
-                        "file not found: " + path.lexically_normal().string());
+  auto load = [&](const ConfigNode& path_node, const std::string& key_path) {
+    const std::string path = (directory / path_node.scalar).lexically_normal().string();
+    // Read here, not by LoadConfigFile, so that a file that cannot be read
+    // is reported at the key that names it, with the reason.
+    std::string content, problem;
+    if (!ReadInputFile(path, &content, &problem)) {
+      const bool missing = problem == "no such file or directory";
+      throw ConfigError(
+          path_node.mark, key_path,
+          missing ? "file not found: " + path : "cannot read " + path + ": " + problem);
     }
-    files->Set(key, ConfigNode::Scalar(path.lexically_normal().string()));
-    return LoadConfigFile(path.lexically_normal().string());
+    files->Set(key, ConfigNode::Scalar(path));
+    return ParseConfigText(content, path);
   };
-  if (node->kind == ConfigNode::Kind::kScalar) return load(*node);
+  if (node->kind == ConfigNode::Kind::kScalar) return load(*node, study.KeyPath(key));
   if (node->kind != ConfigNode::Kind::kMap) {
     study.Fail(key, "expected a file path or a map");
   }
@@ -45,7 +51,7 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
   if (file->kind != ConfigNode::Kind::kScalar) {
     throw ConfigError(file->mark, study.KeyPath(key) + ".file", "expected a file path");
   }
-  ConfigNode piece = load(*file);
+  ConfigNode piece = load(*file, study.KeyPath(key) + ".file");
   ConfigNode overrides = *node;
   for (auto it = overrides.entries.begin(); it != overrides.entries.end(); ++it) {
     if (it->first == "file") {
@@ -53,7 +59,7 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
       break;
     }
   }
-  MergeConfig(&piece, overrides, IsDistributionNode);
+  MergeConfig(&piece, overrides, IsDistributionNode, PieceAlternatives(), key);
   return piece;
 }
 

@@ -88,6 +88,43 @@ TEST_F(MatchCommandTest, BadInputExitsWithStatusTwoAndNamesFileAndLine) {
   EXPECT_NE(result.err.find("--at: expected three comma-separated numbers"), std::string::npos);
 }
 
+TEST_F(MatchCommandTest, AByteOrderMarkIsSkipped) {
+  const std::string nominal = File("n.csv", std::string("\xEF\xBB\xBF") + kNominal);
+  const std::string measured = File("m.csv", std::string("\xEF\xBB\xBF") + kMeasured);
+  const auto result = RunPosebudget("match --nominal " + nominal + " --measured " + measured);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("0.1000    -0.2000     0.3000"), std::string::npos) << result.out;
+}
+
+TEST_F(MatchCommandTest, EmptyFilesFoldersAndHugeCoordinatesAreNamed) {
+  const std::string nominal = File("n.csv", kNominal);
+  const std::string empty = File("empty.csv", "");
+  const std::string folder = temp_.path().string();
+  const std::string huge = File("huge.csv", "P1,0,0,0\nP2,1e200,0,0\nP3,0,1e200,0\nP4,0,0,1e200\n");
+  struct Case {
+    std::string arguments;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"--nominal " + empty + " --measured " + nominal, empty + ": the file is empty"},
+      {"--nominal /dev/null --measured " + nominal, "/dev/null: the file is empty"},
+      {"--nominal " + nominal + " --measured /dev/null", "/dev/null: the file is empty"},
+      {"--nominal " + folder + " --measured " + nominal,
+       folder + ": cannot open file: is a directory, not a file"},
+      {"--nominal " + huge + " --measured " + nominal,
+       huge + ":2: x of point 'P2' is 1e200 mm, outside +-1000000 mm (1 km)"},
+      {"--nominal " + nominal + " --measured " + nominal + " --at 1e300,0,0",
+       "--at: '1e300' is outside +-1000000 mm (1 km)"},
+  };
+  for (const Case& c : cases) {
+    const auto result = RunPosebudget("match " + c.arguments);
+    EXPECT_EQ(result.exit_code, 2) << c.arguments << "\n" << result.err;
+    EXPECT_NE(result.err.find(c.expected), std::string::npos) << result.err;
+    EXPECT_EQ(result.err.find("point ids do not match"), std::string::npos) << result.err;
+    EXPECT_TRUE(result.out.empty());
+  }
+}
+
 TEST_F(MatchCommandTest, HelpAndUsageErrors) {
   EXPECT_EQ(RunPosebudget("match --help").exit_code, 0);
   EXPECT_EQ(RunPosebudget("match --nominal x.csv").exit_code, 2);  // --measured missing

@@ -105,7 +105,7 @@ TEST(ConfigTree, DuplicateKeysAndSyntaxErrorsAreReported) {
   EXPECT_NE(ErrorOf([] { ParseConfigText("a: [1, 2\n", "syntax.yaml"); }).find("syntax.yaml:"),
             std::string::npos);
   EXPECT_EQ(ErrorOf([] { LoadConfigFile("/nonexistent/x.yaml"); }),
-            "/nonexistent/x.yaml: cannot open file");
+            "/nonexistent/x.yaml: cannot open file: no such file or directory");
 }
 
 TEST(ConfigTree, MergeOverridesLeavesAndKeepsTheirOrigin) {

@@ -108,7 +108,7 @@ TEST_F(StudyValidationTest, OutOfRangeValues) {
                                        "errors/shop_floor.yaml\n  reference_holes: {position_mm: "
                                        "{normal: -0.1}}\n"}}),
                  {"study.yaml:11:43: errors.reference_holes.position_mm.normal: expected a "
-                  "number >= 0, got '-0.1'"});
+                  "number in [0, 1000000], got '-0.1'"});
   ExpectRejected(Study("", "spec: {position_mm: 0}\n"),
                  {"spec.position_mm: expected a number > 0, got '0'"});
 }
