@@ -130,6 +130,23 @@ class ExpansionCounter : public YAML::EventHandler {
   Size total_;
 };
 
+// Records where a document starts, and ignores the rest.
+struct DocumentStart : YAML::EventHandler {
+  YAML::Mark mark;
+  void OnDocumentStart(const YAML::Mark& m) override { mark = m; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 ConfigNode Convert(const YAML::Node& node, const std::shared_ptr<const std::string>& file) {
   ConfigNode out;
   out.mark = MarkOf(node.Mark(), file);
@@ -245,6 +262,12 @@ ConfigNode ParseConfigText(const std::string& text, const std::string& file_name
     YAML::Parser parser(stream);
     ExpansionCounter counter(file);
     parser.HandleNextDocument(counter);  // YAML::Load reads the first document too
+    // A second document would be ignored without a word.
+    DocumentStart second;
+    if (parser.HandleNextDocument(second)) {
+      throw ConfigError(MarkOf(second.mark, file), "",
+                        "a second YAML document ('---'): a configuration file holds one");
+    }
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(MarkOf(e.mark, file), "", "YAML syntax error: " + e.msg);

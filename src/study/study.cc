@@ -261,6 +261,35 @@ void ReadSweep(const ConfigReader& s, const ConfigNode& tree, SweepSettings* swe
   });
 }
 
+// Every swept value must give a valid study: checked here, before any work,
+// instead of when its point runs (a value of 1e300 mm failed only after the
+// points before it had run). Each parameter's values are checked with the
+// other parameter at its study value; the bisection's midpoints lie between
+// values checked here.
+void CheckSweepValues(const StudyTree& source, const SweepSettings& sweep) {
+  const ConfigNode& parameters = *source.tree.Find("sweep")->Find("parameters");
+  for (std::size_t i = 0; i < sweep.parameters.size(); ++i) {
+    const SweepParameter& parameter = sweep.parameters[i];
+    const ConfigNode& entry = parameters.items[i];
+    const ConfigNode* values = entry.Find("values") ? entry.Find("values") : entry.Find("range");
+    for (const double value : parameter.values) {
+      StudyTree point = source;
+      SetTreeNumber(&point.tree, parameter.path, value);
+      // Read as a plain study: the point's own sweep is not what is checked.
+      point.tree.Find("study")->Set("type", ConfigNode::Scalar("monte_carlo"));
+      point.tree.entries.erase(std::find_if(point.tree.entries.begin(), point.tree.entries.end(),
+                                            [](const auto& e) { return e.first == "sweep"; }));
+      try {
+        ReadStudy(point);
+      } catch (const InputError& e) {
+        throw ConfigError(values->mark, "sweep.parameters[" + std::to_string(i) + "]",
+                          "the swept value " + FormatNumber(value) + " of '" + parameter.path +
+                              "' makes the study invalid: " + e.what());
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Study ReadStudy(const StudyTree& source) {
@@ -375,6 +404,7 @@ Study ReadStudy(const StudyTree& source) {
   }
   top.Finish();
   study.resolved.Set("files", source.files);
+  if (study.type == StudyType::kSweep) CheckSweepValues(source, study.sweep);
 
   const std::string problem = study.errors.Validate();
   if (!problem.empty()) throw InputError(path + ": errors." + problem);

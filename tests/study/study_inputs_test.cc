@@ -164,6 +164,26 @@ TEST_F(StudyInputsTest, DirectionsOfAnyFiniteLengthAreNormalisedAndHugePositions
                  {"errors.temperature.frame_expansion_per_k: expected a number in [0, 0.001]"});
 }
 
+TEST_F(StudyInputsTest, EverySweptValueIsValidatedBeforeAnyPointRuns) {
+  const std::string sweep =
+      "sweep:\n  parameters:\n    - path: errors.reference_holes.position_mm.max\n"
+      "      values: [0.1, 0.2, 1e300]\n";
+  std::string study = Study() + sweep;
+  study.replace(study.find("samples: 10"), 11, "samples: 10\n  type: sweep");
+  ExpectRejected(study, {"study.yaml:14:15: sweep.parameters[0]: the swept value 1e+300 of "
+                         "'errors.reference_holes.position_mm.max' makes the study invalid: ",
+                         "errors.reference_holes.position_mm.max: expected a number in [0, "
+                         "1000000], got '1e+300'"});
+  study.replace(study.find("1e300"), 5, "0.3");
+  EXPECT_EQ(Validate(study).exit_code, 0);
+}
+
+TEST_F(StudyInputsTest, ASecondYamlDocumentIsRejected) {
+  ExpectRejected(Study() + "---\nstudy: {name: other}\n",
+                 {"study.yaml:10:1: a second YAML document ('---'): a configuration file holds "
+                  "one"});
+}
+
 TEST(ReadDirection, ScalesBeforeNormalisingSoNoLengthOverflows) {
   const ConfigNode node = ParseConfigText(
       "unit: [1, 1, 1]\nhuge: [1e300, 1e300, 1e300]\ntiny: [1e-300, 1e-300, 1e-300]\n"
