@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <set>
 
+#include "io/input_file.h"
 #include "io/number_format.h"
 #include "simulation/sample_simulator.h"
 #include "statistics/exact_moments.h"
@@ -24,16 +25,21 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
                      ConfigNode* files) {
   const ConfigNode* node = study.Node(key);
   if (!node) study.Fail(key, "missing required piece (a file path or a map)");
-  auto load = [&](const ConfigNode& path_node) {
-    const fs::path path = directory / path_node.scalar;
-    if (!fs::exists(path)) {
-      throw ConfigError(path_node.mark, study.KeyPath(key),
-                        "file not found: " + path.lexically_normal().string());
+  auto load = [&](const ConfigNode& path_node, const std::string& key_path) {
+    const std::string path = (directory / path_node.scalar).lexically_normal().string();
+    // Read here, not by LoadConfigFile, so that a file that cannot be read
+    // is reported at the key that names it, with the reason.
+    std::string content, problem;
+    if (!ReadInputFile(path, &content, &problem)) {
+      const bool missing = problem == "no such file or directory";
+      throw ConfigError(
+          path_node.mark, key_path,
+          missing ? "file not found: " + path : "cannot read " + path + ": " + problem);
     }
-    files->Set(key, ConfigNode::Scalar(path.lexically_normal().string()));
-    return LoadConfigFile(path.lexically_normal().string());
+    files->Set(key, ConfigNode::Scalar(path));
+    return ParseConfigText(content, path);
   };
-  if (node->kind == ConfigNode::Kind::kScalar) return load(*node);
+  if (node->kind == ConfigNode::Kind::kScalar) return load(*node, study.KeyPath(key));
   if (node->kind != ConfigNode::Kind::kMap) {
     study.Fail(key, "expected a file path or a map");
   }
@@ -45,7 +51,7 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
   if (file->kind != ConfigNode::Kind::kScalar) {
     throw ConfigError(file->mark, study.KeyPath(key) + ".file", "expected a file path");
   }
-  ConfigNode piece = load(*file);
+  ConfigNode piece = load(*file, study.KeyPath(key) + ".file");
   ConfigNode overrides = *node;
   for (auto it = overrides.entries.begin(); it != overrides.entries.end(); ++it) {
     if (it->first == "file") {
@@ -53,7 +59,7 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
       break;
     }
   }
-  MergeConfig(&piece, overrides, IsDistributionNode);
+  MergeConfig(&piece, overrides, IsDistributionNode, PieceAlternatives(), key);
   return piece;
 }
 
@@ -273,6 +279,35 @@ void ReadSweep(const ConfigReader& s, const ConfigNode& tree, SweepSettings* swe
   });
 }
 
+// Every swept value must give a valid study: checked here, before any work,
+// instead of when its point runs (a value of 1e300 mm failed only after the
+// points before it had run). Each parameter's values are checked with the
+// other parameter at its study value; the bisection's midpoints lie between
+// values checked here.
+void CheckSweepValues(const StudyTree& source, const SweepSettings& sweep) {
+  const ConfigNode& parameters = *source.tree.Find("sweep")->Find("parameters");
+  for (std::size_t i = 0; i < sweep.parameters.size(); ++i) {
+    const SweepParameter& parameter = sweep.parameters[i];
+    const ConfigNode& entry = parameters.items[i];
+    const ConfigNode* values = entry.Find("values") ? entry.Find("values") : entry.Find("range");
+    for (const double value : parameter.values) {
+      StudyTree point = source;
+      SetTreeNumber(&point.tree, parameter.path, value);
+      // Read as a plain study: the point's own sweep is not what is checked.
+      point.tree.Find("study")->Set("type", ConfigNode::Scalar("monte_carlo"));
+      point.tree.entries.erase(std::find_if(point.tree.entries.begin(), point.tree.entries.end(),
+                                            [](const auto& e) { return e.first == "sweep"; }));
+      try {
+        ReadStudy(point);
+      } catch (const InputError& e) {
+        throw ConfigError(values->mark, "sweep.parameters[" + std::to_string(i) + "]",
+                          "the swept value " + FormatNumber(value) + " of '" + parameter.path +
+                              "' makes the study invalid: " + e.what());
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Study ReadStudy(const StudyTree& source) {
@@ -390,6 +425,7 @@ Study ReadStudy(const StudyTree& source) {
   }
   top.Finish();
   study.resolved.Set("files", source.files);
+  if (study.type == StudyType::kSweep) CheckSweepValues(source, study.sweep);
 
   const std::string problem = study.errors.Validate();
   if (!problem.empty()) throw InputError(path + ": errors." + problem);
