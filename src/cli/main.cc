@@ -1,14 +1,35 @@
 // posebudget: the command-line front end. The work is in posebudget_core;
 // this file only dispatches and maps failures to exit statuses:
-// 0 success, 2 bad input (before any work), 1 internal error.
+// 0 success, 2 bad input (before any work) or an environment that cannot
+// take the reports, 1 internal error or a standard output that cannot be
+// written.
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <vector>
 
 #include "cli/commands.h"
 #include "io/input_error.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// What a command printed must have reached standard output: a full disk or
+// a closed pipe (`posebudget run ... >/dev/full`) is not a success.
+int CheckStandardOutput(int status) {
+  errno = 0;
+  std::cout.flush();
+  const bool stream_failed = !std::cout.good();
+  const bool flush_failed = std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!stream_failed && !flush_failed) return status;
+  const int error = errno;
+  std::cerr << "error: cannot write to standard output: "
+            << (error != 0 ? std::strerror(error) : "write error") << "\n";
+  return status == 0 ? 1 : status;
+}
+
+int Run(int argc, char** argv) {
   using namespace posebudget;
   CLI::App app{"posebudget: Monte Carlo error budget for laser-tracker-guided robotic drilling"};
   app.require_subcommand(1);
@@ -40,3 +61,7 @@ int main(int argc, char** argv) {
   }
   return 1;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return CheckStandardOutput(Run(argc, argv)); }

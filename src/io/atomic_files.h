@@ -1,8 +1,14 @@
-// Reports are written so that a crash or Ctrl-C never leaves a half-written
-// file under a final name: each file's content goes to a hidden temporary in
-// the same directory, is flushed to disk, and is renamed into place (rename is
-// atomic within a file system). The files of one run are renamed together
-// with SIGINT/SIGTERM held back, so a run's reports appear as a set.
+// Reports are written so that a reader, a crash or Ctrl-C never sees a
+// half-written file or a mix of two runs' files under the final name.
+//
+// AtomicDirectory writes a whole folder (a run's report set) into a fresh
+// hidden sibling, `<parent>/.<name>.posebudget-tmp-<pid>`, fsyncs every
+// file and the folder, then swaps it in with one atomic operation:
+// renameat2(RENAME_EXCHANGE) when the folder exists (the old set is then at
+// the temporary name and is removed), a plain rename when it does not. At
+// every instant the final name holds either the whole old set or the whole
+// new one. A temporary left by a process that died (SIGKILL, power loss)
+// is removed by the next run that writes into the same parent folder.
 #pragma once
 
 #include <map>
@@ -11,27 +17,41 @@
 
 namespace posebudget {
 
-class AtomicFileSet {
+class AtomicDirectory {
  public:
-  AtomicFileSet() = default;
-  AtomicFileSet(const AtomicFileSet&) = delete;
-  AtomicFileSet& operator=(const AtomicFileSet&) = delete;
-  ~AtomicFileSet();
+  // `folder`: the folder the set replaces as a whole. Nothing touches the
+  // disk before Commit().
+  explicit AtomicDirectory(std::string folder);
+  AtomicDirectory(const AtomicDirectory&) = delete;
+  AtomicDirectory& operator=(const AtomicDirectory&) = delete;
+  ~AtomicDirectory();
 
-  // The stream that collects `path`'s content. Nothing touches the disk
-  // before Commit().
-  std::ostream& Open(const std::string& path);
+  // The stream that collects the content of file `name` (no '/').
+  std::ostream& Open(const std::string& name);
 
-  // Writes every file to its temporary, fsyncs it, then renames all into
-  // place. Throws std::runtime_error (naming the file and errno text) if a
-  // write fails; temporaries are removed and no final name is touched.
+  // Writes the set and swaps it in. On failure (EnvironmentError with the
+  // system's reason: read-only file system, no space left, ...) the
+  // temporary is removed and the folder is left as it was.
   void Commit();
 
+  const std::string& folder() const { return folder_; }
+
  private:
+  std::string folder_;
   std::map<std::string, std::ostringstream> contents_;
 };
 
-// One file, same guarantees.
+// Checks, before any work, that `folder` can later be replaced by an
+// AtomicDirectory: creates its parent folders, removes stale temporaries of
+// dead processes there, then creates a temporary folder with a real probe
+// file (written and fsynced) next to it and removes both. Throws
+// EnvironmentError naming `folder` and the reason (not a folder, a path
+// through a file, a name too long, no permission, a read-only file system,
+// no space left, a mount point).
+void ProbeDirectoryReplacement(const std::string& folder);
+
+// One file, replaced atomically: a temporary in the same folder, fsynced,
+// renamed over `path`. Throws EnvironmentError.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
 }  // namespace posebudget

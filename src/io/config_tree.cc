@@ -178,8 +178,14 @@ std::string ConfigToJson(const ConfigNode& node, int indent) {
     case ConfigNode::Kind::kNull:
       return "null";
     case ConfigNode::Kind::kScalar: {
+      // Only an unquoted scalar can be a number or a boolean (readers record
+      // every text value quoted). A number goes out bare only in JSON's own
+      // syntax: a YAML number such as 0123, +1, 1. or .5 is written as its
+      // value in shortest form instead, so the manifest always parses.
       double number;
-      if (!node.quoted && ParseNumber(node.scalar, &number)) return node.scalar;
+      if (!node.quoted && ParseNumber(node.scalar, &number)) {
+        return IsJsonNumber(node.scalar) ? node.scalar : FormatNumber(number);
+      }
       if (!node.quoted && (node.scalar == "true" || node.scalar == "false")) return node.scalar;
       return JsonWriter::Quote(node.scalar);
     }

@@ -13,4 +13,13 @@ class InputError : public std::runtime_error {
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
+// The environment cannot do what was asked: a report folder that cannot be
+// written (read-only file system, full disk, no permission, a name too
+// long, a path through a file). Not a bug in posebudget: exit status 2,
+// like bad input, with the system's reason in the message.
+class EnvironmentError : public InputError {
+ public:
+  explicit EnvironmentError(const std::string& message) : InputError(message) {}
+};
+
 }  // namespace posebudget

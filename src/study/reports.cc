@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "io/input_error.h"
 #include "io/json_writer.h"
@@ -224,22 +225,49 @@ double PeakMemoryMb() {
 
 std::string DefaultReportDirectory(const Study& study) { return "reports/" + study.name; }
 
-void EnsureDirectory(const std::string& directory) {
+namespace {
+
+// An earlier report set: manifest.json, as ManifestJson writes it, names
+// the tool first.
+bool IsReportManifest(const std::filesystem::path& manifest) {
+  std::ifstream in(manifest, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find("\"tool\": \"posebudget\"") != std::string::npos;
+}
+
+// A run replaces its report folder whole, so it must own it: refuse a
+// folder with anything else in it (`--out .`, `--out ~`, a data folder).
+void CheckOwnership(const std::string& directory) {
+  namespace fs = std::filesystem;
   std::error_code error;
-  std::filesystem::create_directories(directory, error);
-  if (error || !std::filesystem::is_directory(directory)) {
-    throw InputError("cannot create the report folder " + directory + ": " + error.message());
-  }
+  if (!fs::is_directory(directory, error)) return;  // absent, or the probe says why
+  if (fs::is_empty(directory, error) && !error) return;
+  if (IsReportManifest(fs::path(directory) / "manifest.json")) return;
+  throw InputError("the report folder " + directory +
+                   " is not empty and is not a posebudget report folder (no manifest.json "
+                   "written by posebudget); a run replaces its report folder as a whole, so "
+                   "refusing to touch it: give --out a new or empty folder, or an earlier "
+                   "report folder");
+}
+
+}  // namespace
+
+void CheckReportFolder(const Study& study, const std::string& directory) {
+  const std::string folder = directory.empty() ? DefaultReportDirectory(study) : directory;
+  CheckOwnership(folder);
+  ProbeDirectoryReplacement(folder);
 }
 
 ReportWriter::ReportWriter(const Study& study, const std::string& directory)
-    : study_(study), directory_(directory.empty() ? DefaultReportDirectory(study) : directory) {
-  EnsureDirectory(directory_);
-}
+    : study_(study),
+      directory_(directory.empty() ? DefaultReportDirectory(study) : directory),
+      files_(directory_) {}
 
 std::ostream& ReportWriter::Open(const std::string& name) {
   names_.push_back(name);
-  return files_.Open(directory_ + "/" + name);
+  return files_.Open(name);
 }
 
 void ReportWriter::WriteRunReports(const RunStatistics& statistics) {
@@ -251,7 +279,8 @@ void ReportWriter::WriteRunReports(const RunStatistics& statistics) {
 
 void ReportWriter::Commit(const RunSummary& run, const RunStatistics* statistics) {
   names_.push_back("manifest.json");
-  files_.Open(directory_ + "/manifest.json") << ManifestJson(study_, run, names_, statistics);
+  files_.Open("manifest.json") << ManifestJson(study_, run, names_, statistics);
+  CheckOwnership(directory_);  // again: the folder may have changed during the run
   files_.Commit();
 }
 

@@ -43,11 +43,20 @@ double PeakMemoryMb();
 // The default report folder: reports/<study name>/.
 std::string DefaultReportDirectory(const Study& study);
 
-// A study's report folder being written: every file goes to a temporary and
-// the whole set is renamed into place by Commit(), after manifest.json.
+// Before any work: checks that `directory` (empty: the default) can take
+// a new report set. It must be absent, empty, or an earlier posebudget
+// report folder (its manifest.json names the tool), because Commit()
+// replaces the folder as a whole: anything else is refused (InputError)
+// rather than swapped away. Then probes it with a real file
+// (ProbeDirectoryReplacement): EnvironmentError if it cannot be written.
+void CheckReportFolder(const Study& study, const std::string& directory);
+
+// A study's report folder being written: the files are collected in memory
+// and Commit() writes manifest.json last and swaps the whole set in
+// (AtomicDirectory): the folder holds the old set or the new one, whole.
 class ReportWriter {
  public:
-  // `directory` empty: reports/<study name>/. Creates the folder.
+  // `directory` empty: reports/<study name>/. Touches nothing on disk.
   ReportWriter(const Study& study, const std::string& directory);
   std::ostream& Open(const std::string& name);
   // summary.csv, holes.csv, iterations.csv and calibration.csv.
@@ -62,10 +71,7 @@ class ReportWriter {
   const Study& study_;
   std::string directory_;
   std::vector<std::string> names_;
-  AtomicFileSet files_;
+  AtomicDirectory files_;
 };
-
-// Creates `directory` (and parents); throws InputError if it cannot.
-void EnsureDirectory(const std::string& directory);
 
 }  // namespace posebudget

@@ -15,6 +15,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A path (or "(inline)") for the manifest's `files` map: always text, even
+// when it reads as a number (a piece file named 0123).
+ConfigNode PathNode(const std::string& text) {
+  ConfigNode node = ConfigNode::Scalar(text);
+  node.quoted = true;
+  return node;
+}
+
 const std::vector<std::string> kStudyTypes = {"monte_carlo", "budget", "layouts", "sweep"};
 const char* const kPieces[] = {"robot", "tracker", "end_effector", "workpiece", "cell", "errors"};
 
@@ -30,7 +38,7 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
       throw ConfigError(path_node.mark, study.KeyPath(key),
                         "file not found: " + path.lexically_normal().string());
     }
-    files->Set(key, ConfigNode::Scalar(path.lexically_normal().string()));
+    files->Set(key, PathNode(path.lexically_normal().string()));
     return LoadConfigFile(path.lexically_normal().string());
   };
   if (node->kind == ConfigNode::Kind::kScalar) return load(*node);
@@ -39,7 +47,7 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
   }
   const ConfigNode* file = node->Find("file");
   if (!file) {
-    files->Set(key, ConfigNode::Scalar("(inline)"));
+    files->Set(key, PathNode("(inline)"));
     return *node;
   }
   if (file->kind != ConfigNode::Kind::kScalar) {

@@ -88,6 +88,9 @@ std::int64_t TotalSamples(const Study& study) {
 }
 
 StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options) {
+  // Before any sample: a report folder that cannot be written (or is not
+  // ours to replace) is found now, not after the run.
+  CheckReportFolder(study, options.output_directory);
   switch (study.type) {
     case StudyType::kMonteCarlo:
       return RunMonteCarloStudy(study, options);

@@ -5,6 +5,7 @@
 
 #include "io/csv.h"
 #include "support/run_command.h"
+#include "support/strict_json.h"
 
 namespace posebudget {
 namespace {
@@ -47,6 +48,7 @@ TEST_F(RunCommandTest, WritesEveryReportWithHeadersAndUnits) {
   EXPECT_EQ(holes.size(), 1u + 55);
   EXPECT_EQ(holes[0].fields[1], "x_mm");
   const std::string manifest = ReadWholeFile(out / "manifest.json");
+  EXPECT_EQ(testing::StrictJsonError(manifest), "");
   for (const char* key :
        {"\"git_commit\"", "\"study_sha256\"", "\"seed\": 20261213", "\"samples\": 40",
         "\"threads\"", "\"wall_time_s\"", "\"samples_per_s\"", "\"quantile_method\"",
@@ -83,6 +85,7 @@ TEST_F(RunCommandTest, InterruptedRunWritesNothing) {
   const fs::path out = directory_ / "out";
   fs::create_directories(out);
   testing::WriteWholeFile(out / "summary.csv", "earlier run\n");
+  testing::WriteWholeFile(out / "manifest.json", "{\"tool\": \"posebudget\"}\n");
   const std::string command = "timeout --preserve-status -s INT 3 '" +
                               std::string(POSEBUDGET_BINARY) + "' run " + kBaseline +
                               " --samples 100000000 --out " + out.string() + " 2>'" +
@@ -92,7 +95,7 @@ TEST_F(RunCommandTest, InterruptedRunWritesNothing) {
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_NE(ReadWholeFile(directory_ / "err").find("interrupted after"), std::string::npos);
   EXPECT_EQ(ReadWholeFile(out / "summary.csv"), "earlier run\n");
-  EXPECT_EQ(std::distance(fs::directory_iterator(out), {}), 1);
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), {}), 2);
 }
 
 TEST_F(RunCommandTest, HelpOnEverySubcommand) {

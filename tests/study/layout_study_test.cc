@@ -9,6 +9,7 @@
 #include "io/csv.h"
 #include "study/layout_study.h"
 #include "support/run_command.h"
+#include "support/strict_json.h"
 
 namespace posebudget {
 namespace {
@@ -77,6 +78,7 @@ TEST(LayoutStudy, PairedIntervalsAreMuchNarrowerThanUnpaired) {
                            "sensitivity.csv", "summary.csv", "manifest.json"}) {
     EXPECT_TRUE(fs::exists(directory / name)) << name;
   }
+  EXPECT_EQ(testing::StrictJsonError(testing::ReadWholeFile(directory / "manifest.json")), "");
   const std::vector<CsvRow> rows = ReadCsvFile((directory / "layouts.csv").string());
   const std::vector<std::string>& header = rows[0].fields;
   auto column = [&](const std::string& name) {

@@ -4,6 +4,7 @@
 
 #include "io/csv.h"
 #include "support/run_command.h"
+#include "support/strict_json.h"
 
 namespace posebudget {
 namespace {
@@ -20,6 +21,7 @@ TEST(SweepStudy, AllocationBracketsTheCrossing) {
                                              "/studies/sweep.yaml --samples 300 --quiet --out " +
                                              directory.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(testing::StrictJsonError(testing::ReadWholeFile(directory / "manifest.json")), "");
   const std::vector<CsvRow> sweep = ReadCsvFile((directory / "sweep.csv").string());
   ASSERT_EQ(sweep.size(), 1u + 6);
   const std::size_t holes_column = sweep[0].fields.size() - 1;
