@@ -64,6 +64,7 @@ CommandAction AddRunCommand(CLI::App& app) {
                 << " samples: no reports were written\n";
       return 128 + (InterruptSignal() ? InterruptSignal() : 2);
     }
+    for (const std::string& warning : outcome.warnings) std::cerr << "warning: " << warning << "\n";
     if (!args->quiet) std::cout << outcome.summary;
     std::cout << "reports in " << outcome.directory << "/:";
     for (const std::string& report : outcome.reports) std::cout << " " << report;

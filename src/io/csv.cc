@@ -1,5 +1,6 @@
 #include "io/csv.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -41,13 +42,13 @@ CsvWriter& CsvWriter::Text(std::string_view text) {
 
 CsvWriter& CsvWriter::Number(double value) {
   Separator();
-  out_ << FormatNumber(value);
+  if (std::isfinite(value)) out_ << FormatNumber(value);
   return *this;
 }
 
 CsvWriter& CsvWriter::NumberAtResolution(double value, double resolution) {
   Separator();
-  out_ << FormatAtResolution(value, resolution);
+  if (std::isfinite(value)) out_ << FormatAtResolution(value, resolution);
   return *this;
 }
 

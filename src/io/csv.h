@@ -21,7 +21,10 @@ class CsvWriter {
   void Header(std::initializer_list<std::string_view> columns);
   void Header(const std::vector<std::string>& columns);
   CsvWriter& Text(std::string_view text);
-  CsvWriter& Number(double value);                                 // shortest round-trip; never NaN
+  // Shortest round-trip. A non-finite value (an unknown mean, a quantile
+  // beyond the statistics' range) is a missing value: an empty cell, so no
+  // report ever holds a NaN or an inf.
+  CsvWriter& Number(double value);
   CsvWriter& NumberAtResolution(double value, double resolution);  // see FormatAtResolution
   CsvWriter& Integer(std::int64_t value);
   CsvWriter& Empty();  // a missing value is an empty cell

@@ -277,10 +277,37 @@ bool SampleSimulator::Calibrate(const SampleAddress& address, SampleResult* resu
   return true;
 }
 
+namespace {
+
+bool Finite(const PoseDeviation& d) {
+  return std::isfinite(d.position_mm) && std::isfinite(d.rotation_angle_rad) &&
+         d.translation_mm.allFinite() && d.euler_zyx_rad.allFinite() &&
+         std::isfinite(d.z_axis_angle_rad);
+}
+
+bool Finite(const HoleResidual& r) {
+  return std::isfinite(r.position_3d_mm) && std::isfinite(r.position_inplane_mm) &&
+         std::isfinite(r.position_normal_mm) && std::isfinite(r.normality_deg) &&
+         std::isfinite(r.rotation_deg) && r.euler_zyx_deg.allFinite();
+}
+
+}  // namespace
+
 void SampleSimulator::Run(const SampleAddress& address, SampleResult* result) {
   DrawTrueCell(design_, errors_, sources_, address, &truth_);
   result->failure.clear();
   result->calibrated = Calibrate(address, result);
+  // Absurd inputs (errors of kilometres) can make a fit return NaN or inf
+  // instead of failing: such a sample counts as a failed calibration, and
+  // such a hole as a failed fit, so that no non-finite value reaches the
+  // statistics or a report.
+  const CalibrationErrors& e = result->frame_errors;
+  if (result->calibrated &&
+      !(Finite(e.tool_frame) && Finite(e.base_frame) && Finite(e.workpiece_frame) &&
+        std::isfinite(e.workpiece_scale) && std::isfinite(e.transfer_scale))) {
+    result->calibrated = false;
+    result->failure = "diverged: a calibrated frame is not finite";
+  }
   const auto& holes = design_.workpiece.drill_holes;
   if (!result->calibrated) {
     result->holes.clear();
@@ -303,7 +330,12 @@ void SampleSimulator::Run(const SampleAddress& address, SampleResult* result) {
       outcome.open_loop = ComputeHoleResidual(hole, plant.first_tool());
       outcome.apparent = record.apparent[record.corrections];
       outcome.compensated = ComputeHoleResidual(hole, plant.last_tool());
-    } else {
+      if (!Finite(outcome.open_loop) || !Finite(outcome.apparent) || !Finite(outcome.compensated) ||
+          !Finite(outcome.workpiece_frame_error)) {
+        outcome.state = HoleState::kFitFailed;  // diverged
+      }
+    }
+    if (!outcome.HasResidual()) {
       outcome.open_loop = outcome.apparent = outcome.compensated = HoleResidual{};
     }
   }

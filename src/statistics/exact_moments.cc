@@ -1,6 +1,7 @@
 #include "statistics/exact_moments.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -17,11 +18,15 @@ double Ratio(__int128 a, __int128 b) {
 }  // namespace
 
 void ExactMoments::Add(double x) {
+  if (count() >= kMaxCount) throw std::out_of_range("statistics: too many values");
   if (!std::isfinite(x) || std::abs(x) >= kMaxAbsValue) {
-    throw std::out_of_range("statistics: value " + std::to_string(x) +
-                            " outside the accumulator's range (|x| < 16384)");
+    ++out_of_range_;
+    if (std::isfinite(x)) {
+      min_ = std::min(min_, x);
+      max_ = std::max(max_, x);
+    }
+    return;
   }
-  if (count_ >= kMaxCount) throw std::out_of_range("statistics: too many values");
   const std::int64_t k = std::llround(x * kScale);
   ++count_;
   sum_ += k;
@@ -31,8 +36,11 @@ void ExactMoments::Add(double x) {
 }
 
 void ExactMoments::Merge(const ExactMoments& other) {
-  if (count_ + other.count_ > kMaxCount) throw std::out_of_range("statistics: too many values");
+  if (count() + other.count() > kMaxCount) {
+    throw std::out_of_range("statistics: too many values");
+  }
   count_ += other.count_;
+  out_of_range_ += other.out_of_range_;
   sum_ += other.sum_;
   sum_squares_ += other.sum_squares_;
   min_ = std::min(min_, other.min_);
@@ -40,11 +48,13 @@ void ExactMoments::Merge(const ExactMoments& other) {
 }
 
 double ExactMoments::Mean() const {
+  if (!exact()) return std::numeric_limits<double>::quiet_NaN();
   if (count_ == 0) return 0.0;
   return Ratio(sum_, count_) / kScale;
 }
 
 double ExactMoments::Variance() const {
+  if (!exact()) return std::numeric_limits<double>::quiet_NaN();
   if (count_ < 2) return 0.0;
   // n * sum(k - mean)^2 = n * S2 - S1^2, evaluated exactly: with
   // S1 = q n + r (0 <= |r| < n), S1^2 = q^2 n^2 + 2 q r n + r^2, so
@@ -64,8 +74,9 @@ double ExactMoments::Variance() const {
 double ExactMoments::StandardDeviation() const { return std::sqrt(Variance()); }
 
 bool ExactMoments::operator==(const ExactMoments& other) const {
-  return count_ == other.count_ && sum_ == other.sum_ && sum_squares_ == other.sum_squares_ &&
-         (count_ == 0 || (min_ == other.min_ && max_ == other.max_));
+  return count_ == other.count_ && out_of_range_ == other.out_of_range_ && sum_ == other.sum_ &&
+         sum_squares_ == other.sum_squares_ &&
+         (count() == 0 || (min_ == other.min_ && max_ == other.max_));
 }
 
 }  // namespace posebudget

@@ -7,6 +7,12 @@
 // 2.3e-10 mm or deg, far below any figure a report shows) and sums of the
 // integers and of their squares are kept exactly in 128-bit integers.
 // Mean and variance are computed from the exact sums at the end.
+//
+// A value beyond the exact range (|x| >= kMaxAbsValue: 16 m or 16384 deg,
+// far outside any working cell, or a non-finite value) cannot be summed
+// exactly. It is counted, and kept in the extremes when finite, but the mean
+// and the variance are then unknown (NaN): a run with absurd inputs still
+// reports its counts, quantiles and extremes instead of being lost.
 #pragma once
 
 #include <cstdint>
@@ -22,25 +28,33 @@ class ExactMoments {
   static constexpr double kMaxAbsValue = 16384.0;
   static constexpr std::int64_t kMaxCount = std::int64_t{1} << 34;
 
-  // Throws std::out_of_range for a non-finite value or |x| >= kMaxAbsValue,
-  // or when the count would exceed kMaxCount.
+  // Any double; one beyond the range is only counted (out_of_range()).
+  // Throws std::out_of_range when the count would exceed kMaxCount.
   void Add(double x);
   void Merge(const ExactMoments& other);
 
-  std::int64_t count() const { return count_; }
+  // Every value added, in range or not.
+  std::int64_t count() const { return count_ + out_of_range_; }
+  // Values beyond the exact range (|x| >= kMaxAbsValue, or non-finite).
+  std::int64_t out_of_range() const { return out_of_range_; }
+  bool exact() const { return out_of_range_ == 0; }
+  // NaN unless exact().
   double Mean() const;
   // Sample variance (n - 1 in the denominator); 0 for fewer than 2 values.
+  // NaN unless exact().
   double Variance() const;
   double StandardDeviation() const;
+  // Extremes of the finite values, exact whatever their size.
   double Min() const { return min_; }
   double Max() const { return max_; }
 
   bool operator==(const ExactMoments& other) const;
 
  private:
-  std::int64_t count_ = 0;
-  __int128 sum_ = 0;          // of k_i = round(x_i * 2^32)
-  __int128 sum_squares_ = 0;  // of k_i^2
+  std::int64_t count_ = 0;         // values in the sums
+  std::int64_t out_of_range_ = 0;  // values beyond the range: counted only
+  __int128 sum_ = 0;               // of k_i = round(x_i * 2^32)
+  __int128 sum_squares_ = 0;       // of k_i^2
   double min_ = std::numeric_limits<double>::infinity();
   double max_ = -std::numeric_limits<double>::infinity();
 };

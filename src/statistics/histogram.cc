@@ -43,8 +43,11 @@ double Histogram::LowerEdge(std::size_t bin) const {
 }
 
 void Histogram::Add(double x) {
-  if (!(x >= 0.0) || !(x < kMaxValue)) {
-    throw std::out_of_range("histogram: value outside [0, 16384): " + std::to_string(x));
+  if (x < 0.0) throw std::out_of_range("histogram: negative value " + std::to_string(x));
+  if (!(x < kMaxValue)) {  // also NaN
+    ++overflow_;
+    ++count_;
+    return;
   }
   std::uint32_t& c = counts_[BinOf(x)];
   if (c == std::numeric_limits<std::uint32_t>::max()) {
@@ -63,6 +66,7 @@ void Histogram::Merge(const Histogram& other) {
     counts_[i] += other.counts_[i];
   }
   count_ += other.count_;
+  overflow_ += other.overflow_;
 }
 
 double Histogram::Quantile(double p, double min, double max) const {
@@ -84,7 +88,7 @@ double Histogram::Quantile(double p, double min, double max) const {
     const double j = static_cast<double>(k - below);
     return std::clamp(lo + (hi - lo) * (j - 0.5) / static_cast<double>(c), min, max);
   }
-  return max;
+  return std::numeric_limits<double>::infinity();  // among the overflow values
 }
 
 double Histogram::ResolutionAt(double x) const {
@@ -93,7 +97,8 @@ double Histogram::ResolutionAt(double x) const {
 }
 
 bool Histogram::operator==(const Histogram& other) const {
-  return layout_ == other.layout_ && count_ == other.count_ && counts_ == other.counts_;
+  return layout_ == other.layout_ && count_ == other.count_ && overflow_ == other.overflow_ &&
+         counts_ == other.counts_;
 }
 
 }  // namespace posebudget

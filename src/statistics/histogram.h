@@ -7,6 +7,10 @@
 // with `octave_bins` per doubling up to kMaxValue. A quantile is exact to
 // one bin: w below fine_range, 2^(1/octave_bins) - 1 of the value above
 // (0.27 % for 256 bins per octave).
+//
+// Values at or beyond kMaxValue (or non-finite) go to one overflow count: a
+// quantile that falls there is reported as beyond the range (+infinity),
+// never as a wrong number, and the run is not lost.
 #pragma once
 
 #include <cstdint>
@@ -31,18 +35,21 @@ class Histogram {
 
   explicit Histogram(const HistogramLayout& layout);
 
-  // Throws std::out_of_range for a negative, non-finite or too large value.
+  // Throws std::out_of_range for a negative value (magnitudes only); a
+  // value >= kMaxValue or non-finite is counted in overflow().
   void Add(double x);
   // Precondition: same layout.
   void Merge(const Histogram& other);
 
-  std::int64_t count() const { return count_; }
+  std::int64_t count() const { return count_; }  // overflow included
+  std::int64_t overflow() const { return overflow_; }
   const HistogramLayout& layout() const { return layout_; }
 
   // The p-quantile (0 <= p <= 1) as the ceil(p n)-th smallest value
   // (inverse of the empirical distribution function), located in its bin
   // and interpolated linearly among the values of that bin; `min`, `max`:
-  // the exact extremes, to clamp the interpolation. 0 when empty.
+  // the exact extremes, to clamp the interpolation. 0 when empty; +infinity
+  // when the quantile falls among the overflow values.
   double Quantile(double p, double min, double max) const;
   // The width of the bin holding `x`: the quantile's resolution there.
   double ResolutionAt(double x) const;
@@ -58,6 +65,7 @@ class Histogram {
   std::size_t fine_bins_;
   std::vector<std::uint32_t> counts_;
   std::int64_t count_ = 0;
+  std::int64_t overflow_ = 0;
 };
 
 }  // namespace posebudget

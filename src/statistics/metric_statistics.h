@@ -22,7 +22,12 @@ class MetricStatistics {
   }
   void Merge(const MetricStatistics& other);
 
-  std::int64_t count() const { return moments_.count(); }
+  std::int64_t count() const { return moments_.count(); }  // out-of-range values included
+  // Values beyond the exact range of the moments and the histogram
+  // (>= 16384 in the metric's unit, or non-finite): counted in n and in the
+  // conformance (as not conforming); the mean and std are then unknown
+  // (NaN) and a quantile among them is +infinity ("beyond the range").
+  std::int64_t out_of_range() const { return moments_.out_of_range(); }
   const ExactMoments& moments() const { return moments_; }
   double Quantile(double p) const { return histogram_.Quantile(p, moments_.Min(), moments_.Max()); }
   const std::optional<double>& spec_limit() const { return spec_limit_; }

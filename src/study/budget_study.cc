@@ -238,6 +238,7 @@ StudyOutcome RunBudgetStudy(const Study& study, const StudyRunOptions& options) 
   writer.Commit(progress.Total(), &analysis.all_on.statistics);
   outcome.directory = writer.directory();
   outcome.reports = writer.names();
+  outcome.warnings = writer.warnings();
   outcome.summary = std::to_string(progress.done()) + " samples simulated (" +
                     std::to_string(study.samples) + " base samples, " +
                     std::to_string(study.budget.group_names.size()) + " groups)\n" +

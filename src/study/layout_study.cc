@@ -1,6 +1,8 @@
 #include "study/layout_study.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "geometry/pose_math.h"
@@ -23,6 +25,25 @@ bool Usable(const std::vector<ReferenceHole>& holes) {
 }
 
 bool On(const Study& study, ErrorSource s) { return study.sources[static_cast<int>(s)]; }
+
+// The paired p95 difference, or unknown (NaN: empty cells) when a variant
+// has no drilled hole at all (with absurd inputs every fit can fail).
+QuantileDifference P95Difference(const std::vector<double>& x, const std::vector<double>& y,
+                                 int resamples, double confidence, std::uint64_t seed, int holes) {
+  const auto any_value = [](const std::vector<double>& v) {
+    return std::any_of(v.begin(), v.end(), [](double e) { return std::isfinite(e); });
+  };
+  if (any_value(x) && any_value(y)) {
+    return PairedQuantileDifference(x, y, 0.95, resamples, confidence, seed, holes);
+  }
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
+  QuantileDifference d;
+  d.quantile_x = d.quantile_y = d.estimate = d.ci_lo = d.ci_hi = unknown;
+  d.unpaired_ci_lo = d.unpaired_ci_hi = unknown;
+  return d;
+}
+
+bool InExactRange(double x) { return std::abs(x) < ExactMoments::kMaxAbsValue; }
 
 // The study's metrics, per hole and sample: what paired differences need.
 std::vector<HoleValue> MetricValues(const Study& study) {
@@ -194,19 +215,28 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
         // bootstrapped by whole samples; per-sample panel means for the mean.
         const std::vector<double>& x = runs[0].result.values[m];
         const std::vector<double>& y = runs[l].result.values[m];
-        const QuantileDifference p95 =
-            PairedQuantileDifference(x, y, 0.95, resamples, lo_hi, study.seed, holes);
+        const QuantileDifference p95 = P95Difference(x, y, resamples, lo_hi, study.seed, holes);
         p95_differences[l].push_back(p95);
         csv.Number(p95.estimate).Number(p95.ci_lo).Number(p95.ci_hi);
         csv.Number(p95.unpaired_ci_lo).Number(p95.unpaired_ci_hi);
         PairedDifference mean_difference;
+        bool exact = true;  // every pair within the exact sums' range
         const std::vector<double> mx = SampleMeans(x, holes), my = SampleMeans(y, holes);
         for (std::size_t i = 0; i < mx.size(); ++i) {
-          if (!std::isnan(mx[i]) && !std::isnan(my[i])) mean_difference.Add(mx[i], my[i]);
+          if (std::isnan(mx[i]) || std::isnan(my[i])) continue;
+          if (!InExactRange(mx[i]) || !InExactRange(my[i]) || !InExactRange(my[i] - mx[i])) {
+            exact = false;
+            continue;
+          }
+          mean_difference.Add(mx[i], my[i]);
         }
-        const PairedComparison c = mean_difference.Compare(lo_hi);
-        csv.Number(c.paired.estimate).Number(c.paired.ci_lo).Number(c.paired.ci_hi);
-        csv.Number(c.unpaired.ci_lo).Number(c.unpaired.ci_hi);
+        if (exact) {
+          const PairedComparison c = mean_difference.Compare(lo_hi);
+          csv.Number(c.paired.estimate).Number(c.paired.ci_lo).Number(c.paired.ci_hi);
+          csv.Number(c.unpaired.ci_lo).Number(c.unpaired.ci_hi);
+        } else {
+          csv.Empty().Empty().Empty().Empty().Empty();  // unknown: values beyond the range
+        }
         csv.EndRow();
       }
     }
@@ -272,9 +302,8 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
       const LayoutRun run = RunLayout(study, ik, remaining, MetricValues(study), progress);
       for (std::size_t m = 0; m < metrics; ++m) {
         const Metric metric = settings.metrics[m];
-        const QuantileDifference d =
-            PairedQuantileDifference(runs[l].result.values[m], run.result.values[m], 0.95,
-                                     resamples, lo_hi, study.seed, holes);
+        const QuantileDifference d = P95Difference(runs[l].result.values[m], run.result.values[m],
+                                                   resamples, lo_hi, study.seed, holes);
         loo.Text(layout.name)
             .Text(layout.holes[r].id)
             .Text(MetricName(metric))
@@ -331,6 +360,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   writer.Commit(progress.Total(), &runs[0].result.statistics);
   outcome.directory = writer.directory();
   outcome.reports = writer.names();
+  outcome.warnings = writer.warnings();
 
   // The terminal summary: each layout's p95 and its paired change.
   std::ostringstream summary;
@@ -341,10 +371,11 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   for (std::size_t l = 0; l < runs.size(); ++l) {
     const MetricStatistics& s = runs[l].result.statistics.Panel(Stage::kCompensated, first);
     const QuantileDifference& d = p95_differences[l][0];
-    summary << "  " << settings.layouts[l].name << ": " << FormatFixed(s.Quantile(0.95), 4);
+    summary << "  " << settings.layouts[l].name << ": "
+            << (s.count() > 0 ? ShownStatistic(s.Quantile(0.95)) : "no hole drilled");
     if (l > 0) {
-      summary << " (" << (d.estimate >= 0 ? "+" : "") << FormatFixed(d.estimate, 4) << " ["
-              << FormatFixed(d.ci_lo, 4) << ", " << FormatFixed(d.ci_hi, 4) << "])";
+      summary << " (" << (d.estimate >= 0 ? "+" : "") << ShownStatistic(d.estimate) << " ["
+              << ShownStatistic(d.ci_lo) << ", " << ShownStatistic(d.ci_hi) << "])";
     }
     summary << "\n";
   }

@@ -2,11 +2,13 @@
 
 #include <sys/resource.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "io/input_error.h"
 #include "io/json_writer.h"
+#include "io/number_format.h"
 #include "io/sha256.h"
 #include "version.h"
 
@@ -27,8 +29,13 @@ void WriteStatisticColumns(CsvWriter& csv, const MetricStatistics& s) {
 }
 
 void WriteQuantile(CsvWriter& csv, const MetricStatistics& s, double p) {
-  // Interpolated within a bin: printed to 1/100 of the bin's width.
+  // Interpolated within a bin: printed to 1/100 of the bin's width. Beyond
+  // the histogram's range (+infinity): an empty cell.
   const double q = s.Quantile(p);
+  if (!std::isfinite(q)) {
+    csv.Empty();
+    return;
+  }
   csv.NumberAtResolution(q, s.histogram().ResolutionAt(q) / 100.0);
 }
 
@@ -154,8 +161,60 @@ void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out) {
   }
 }
 
+namespace {
+
+// Every statistic of a run with its names: (stage or frame, metric, unit).
+struct NamedStatistic {
+  std::string stage, metric, unit;
+  const MetricStatistics* statistics;
+};
+
+std::vector<NamedStatistic> AllStatistics(const RunStatistics& s) {
+  std::vector<NamedStatistic> all;
+  for (int st = 0; st < kStageCount; ++st) {
+    for (int m = 0; m < kMetricCount; ++m) {
+      const Metric metric = static_cast<Metric>(m);
+      all.push_back({StageName(static_cast<Stage>(st)), MetricName(metric), MetricUnit(metric),
+                     &s.Panel(static_cast<Stage>(st), metric)});
+    }
+  }
+  const char* const kFrames[3] = {"tool_frame", "base_frame", "workpiece_frame"};
+  for (int f = 0; f < 3; ++f) {
+    const auto frame = static_cast<RunStatistics::Frame>(f);
+    all.push_back({kFrames[f], "position_error", "mm", &s.FramePosition(frame)});
+    all.push_back({kFrames[f], "rotation_error", "deg", &s.FrameRotation(frame)});
+  }
+  return all;
+}
+
+}  // namespace
+
+std::string ShownStatistic(double value, int digits) {
+  if (std::isnan(value)) return "unknown";
+  if (!std::isfinite(value)) return "beyond " + FormatNumber(ExactMoments::kMaxAbsValue);
+  if (std::abs(value) >= 1e6) return FormatNumber(value);
+  return FormatFixed(value, digits);
+}
+
+std::vector<std::string> OutOfRangeWarnings(const RunStatistics& statistics) {
+  std::vector<std::string> warnings;
+  for (const NamedStatistic& n : AllStatistics(statistics)) {
+    const std::int64_t beyond = n.statistics->out_of_range();
+    if (beyond == 0) continue;
+    warnings.push_back(
+        std::to_string(beyond) + " of " + std::to_string(n.statistics->count()) + " " + n.stage +
+        " " + n.metric + " values are beyond the statistics' range (" +
+        FormatNumber(ExactMoments::kMaxAbsValue) + " " + n.unit + "): they count in n" +
+        (n.statistics->spec_limit() ? " and as not conforming" : "") +
+        ", but their mean and std are left empty, and so is any quantile that "
+        "falls among them");
+  }
+  return warnings;
+}
+
 std::string ManifestJson(const Study& study, const RunSummary& run,
-                         const std::vector<std::string>& reports, const RunStatistics* statistics) {
+                         const std::vector<std::string>& reports, const RunStatistics* statistics,
+                         const std::vector<std::string>& run_warnings) {
   const std::string resolved = ConfigToJson(study.resolved);
   JsonWriter json;
   json.BeginObject();
@@ -204,10 +263,22 @@ std::string ManifestJson(const Study& study, const RunSummary& run,
       json.EndObject();
     }
     json.EndArray();
+    // Values beyond the exact range of the statistics, per statistic.
+    json.BeginArray("values_beyond_range");
+    for (const NamedStatistic& n : AllStatistics(*statistics)) {
+      if (n.statistics->out_of_range() == 0) continue;
+      json.BeginObject();
+      json.String("stage", n.stage).String("metric", n.metric).String("unit", n.unit);
+      json.Integer("count", n.statistics->out_of_range()).Integer("n", n.statistics->count());
+      json.Number("range_limit", ExactMoments::kMaxAbsValue);
+      json.EndObject();
+    }
+    json.EndArray();
     json.EndObject();
   }
   json.BeginArray("warnings");
   for (const std::string& w : study.warnings) json.String(w);
+  for (const std::string& w : run_warnings) json.String(w);
   json.EndArray();
   json.BeginArray("reports");
   for (const std::string& r : reports) json.String(r);
@@ -279,7 +350,10 @@ void ReportWriter::WriteRunReports(const RunStatistics& statistics) {
 
 void ReportWriter::Commit(const RunSummary& run, const RunStatistics* statistics) {
   names_.push_back("manifest.json");
-  files_.Open("manifest.json") << ManifestJson(study_, run, names_, statistics);
+  if (statistics) {
+    for (const std::string& w : OutOfRangeWarnings(*statistics)) warnings_.push_back(w);
+  }
+  files_.Open("manifest.json") << ManifestJson(study_, run, names_, statistics, warnings_);
   CheckOwnership(directory_);  // again: the folder may have changed during the run
   files_.Commit();
 }

@@ -33,9 +33,22 @@ void WriteIterationsCsv(const RunStatistics& statistics, std::ostream& out);
 void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out);
 
 // manifest.json: tool, commit, the resolved study and its hash, seed,
-// samples, threads, wall time, rate, the statistics' methods, and `reports`.
+// samples, threads, wall time, rate, the statistics' methods, and `reports`;
+// `run_warnings` join the study's warnings.
 std::string ManifestJson(const Study& study, const RunSummary& run,
-                         const std::vector<std::string>& reports, const RunStatistics* statistics);
+                         const std::vector<std::string>& reports, const RunStatistics* statistics,
+                         const std::vector<std::string>& run_warnings = {});
+
+// One line per statistic (stage x metric, calibration frame) that holds
+// values beyond the statistics' exact range: how many, and what that leaves
+// out of the reports (the mean and std, quantiles among them). Empty for
+// any sane run.
+std::vector<std::string> OutOfRangeWarnings(const RunStatistics& statistics);
+
+// A statistic for the terminal, with `digits` decimals; a value beyond the
+// statistics' range (+infinity) is "beyond 16384", an unknown one (NaN)
+// "unknown", and an absurdly large one is printed in full, never cut.
+std::string ShownStatistic(double value, int digits = 4);
 
 // The process's peak resident memory so far (MB), for the manifest.
 double PeakMemoryMb();
@@ -66,11 +79,18 @@ class ReportWriter {
 
   const std::string& directory() const { return directory_; }
   const std::vector<std::string>& names() const { return names_; }
+  // A warning about the run for the manifest (and warnings()), e.g. the
+  // OutOfRangeWarnings of a run whose statistics are not Commit()'s.
+  void AddWarning(const std::string& warning) { warnings_.push_back(warning); }
+  // After Commit(): those and the OutOfRangeWarnings of its statistics, for
+  // stderr.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   const Study& study_;
   std::string directory_;
   std::vector<std::string> names_;
+  std::vector<std::string> warnings_;
   AtomicDirectory files_;
 };
 

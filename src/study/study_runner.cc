@@ -19,9 +19,9 @@ std::string PanelSummary(const RunStatistics& s) {
   for (const Metric m : {Metric::kPositionInplane, Metric::kPositionNormal, Metric::kNormality}) {
     const MetricStatistics& stat = s.Panel(Stage::kCompensated, m);
     if (stat.count() == 0) continue;
-    out << "  " << MetricName(m) << ": p95 " << FormatFixed(stat.Quantile(0.95), 4) << " "
-        << MetricUnit(m) << ", p99 " << FormatFixed(stat.Quantile(0.99), 4) << ", max "
-        << FormatFixed(stat.moments().Max(), 4);
+    out << "  " << MetricName(m) << ": p95 " << ShownStatistic(stat.Quantile(0.95)) << " "
+        << MetricUnit(m) << ", p99 " << ShownStatistic(stat.Quantile(0.99)) << ", max "
+        << ShownStatistic(stat.moments().Max());
     if (const auto pct = stat.ConformancePct()) {
       out << ", within " << FormatNumber(*stat.spec_limit()) << " " << MetricUnit(m) << ": "
           << FormatFixed(*pct, 2) << " %";
@@ -69,6 +69,7 @@ StudyOutcome RunMonteCarloStudy(const Study& study, const StudyRunOptions& optio
   writer.Commit(result.summary, &result.statistics);
   outcome.directory = writer.directory();
   outcome.reports = writer.names();
+  outcome.warnings = writer.warnings();
   std::ostringstream summary;
   summary << study.samples << " samples in " << FormatFixed(result.summary.wall_seconds, 2)
           << " s (" << FormatFixed(result.summary.samples_done / result.summary.wall_seconds, 0)

@@ -25,8 +25,9 @@ struct StudyOutcome {
   std::int64_t samples_done = 0;  // simulated samples, all runs together
   std::int64_t samples_total = 0;
   std::string directory;
-  std::vector<std::string> reports;  // file names written
-  std::string summary;               // a few lines for the terminal
+  std::vector<std::string> reports;   // file names written
+  std::vector<std::string> warnings;  // for stderr: e.g. values beyond the statistics' range
+  std::string summary;                // a few lines for the terminal
 };
 
 StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options);

@@ -230,9 +230,21 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
       summary << " — " << a.status << "\n";
     }
   }
+  for (const auto& row : grid) {
+    for (const SweepPoint& p : row) {
+      std::string at;
+      for (std::size_t k = 0; k < p.values.size(); ++k) {
+        at += (k ? ", " : "") + sweep.parameters[k].path + " = " + FormatNumber(p.values[k]);
+      }
+      for (const std::string& w : OutOfRangeWarnings(p.statistics)) {
+        writer.AddWarning("at " + at + ": " + w);
+      }
+    }
+  }
   writer.Commit(progress.Total(), nullptr);
   outcome.directory = writer.directory();
   outcome.reports = writer.names();
+  outcome.warnings = writer.warnings();
   outcome.summary = summary.str();
   return outcome;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -88,8 +89,6 @@ TEST(ExactMoments, EdgeCasesAndRange) {
   m.Add(3.25);
   EXPECT_EQ(m.Mean(), 0.0);
   EXPECT_DOUBLE_EQ(m.Variance(), 2 * 3.25 * 3.25);
-  EXPECT_THROW(m.Add(ExactMoments::kMaxAbsValue), std::out_of_range);
-  EXPECT_THROW(m.Add(NAN), std::out_of_range);
   // Large offset, small spread: the variance must not cancel away.
   ExactMoments offset;
   for (int i = 0; i < 1000; ++i) offset.Add(8000.0 + 1e-3 * (i % 2));
@@ -128,7 +127,7 @@ TEST(Histogram, FixedSizeAndRange) {
   for (double v : {0.0, 0.5, 2.0, 700.0, 16383.0}) h.Add(v);
   EXPECT_EQ(h.memory_bins(), bins);  // nothing grows
   EXPECT_THROW(h.Add(-1e-9), std::out_of_range);
-  EXPECT_THROW(h.Add(16384.0), std::out_of_range);
+  EXPECT_EQ(h.overflow(), 0);
   EXPECT_NEAR(h.ResolutionAt(0.5), 1e-4, 1e-15);
   EXPECT_NEAR(h.ResolutionAt(2.0) / 2.0, std::exp2(1.0 / 256) - 1, 1e-3);
 }
@@ -141,6 +140,44 @@ TEST(MetricStatistics, ConformanceIsAnExactCount) {
   EXPECT_DOUBLE_EQ(*s.ConformancePct(), 100.0 * 998 / 1001);
   const MetricStatistics no_limit(HistogramLayout{}, std::nullopt);
   EXPECT_FALSE(no_limit.ConformancePct().has_value());
+}
+
+// Values beyond the exact range (a run with absurd inputs) are counted, not
+// thrown: n and the conformance include them, the mean and std become
+// unknown (NaN, an empty cell in a report), the extremes stay exact, and a
+// quantile among them is +infinity ("beyond the range"). Merges stay exact.
+TEST(MetricStatistics, ValuesBeyondTheRangeAreCountedNotLost) {
+  const double limit = ExactMoments::kMaxAbsValue;
+  EXPECT_EQ(limit, Histogram::kMaxValue);
+  MetricStatistics whole(HistogramLayout{}, 0.2);
+  MetricStatistics a(HistogramLayout{}, 0.2), b(HistogramLayout{}, 0.2);
+  const std::vector<double> values = {0.1, 0.3, limit, 1e300, NAN, HUGE_VAL, 0.15, 17454.9};
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    whole.Add(values[i]);
+    (i % 2 ? a : b).Add(values[i]);
+  }
+  MetricStatistics merged = b;
+  merged.Merge(a);
+  EXPECT_TRUE(merged == whole);
+  EXPECT_EQ(whole.count(), 8);
+  EXPECT_EQ(whole.out_of_range(), 5);
+  EXPECT_EQ(whole.histogram().overflow(), 5);
+  EXPECT_EQ(whole.within_spec(), 2);
+  EXPECT_DOUBLE_EQ(*whole.ConformancePct(), 25.0);
+  EXPECT_TRUE(std::isnan(whole.moments().Mean()));
+  EXPECT_TRUE(std::isnan(whole.moments().Variance()));
+  EXPECT_EQ(whole.moments().Max(), 1e300);  // the largest finite value, exact
+  EXPECT_EQ(whole.moments().Min(), 0.1);
+  EXPECT_NEAR(whole.Quantile(0.25), 0.15, 1e-4);  // the 2nd smallest of 8
+  EXPECT_NEAR(whole.Quantile(0.375), 0.3, 1e-4);
+  EXPECT_EQ(whole.Quantile(0.5), HUGE_VAL);  // the 4th smallest is beyond the range
+  EXPECT_EQ(whole.Quantile(1.0), HUGE_VAL);
+  // In range only: exact as before.
+  ExactMoments in_range;
+  in_range.Add(limit - 1);
+  in_range.Add(-(limit - 1));
+  EXPECT_TRUE(in_range.exact());
+  EXPECT_EQ(in_range.Mean(), 0.0);
 }
 
 }  // namespace
