@@ -90,6 +90,7 @@ CommandAction AddRunCommand(CLI::App& app) {
                 << " samples: no reports were written\n";
       return 128 + (InterruptSignal() ? InterruptSignal() : 2);
     }
+    for (const std::string& warning : outcome.warnings) std::cerr << "warning: " << warning << "\n";
     if (args->quiet) return 0;
     std::cout << outcome.summary;
     std::cout << "reports in " << outcome.directory << "/:";

@@ -1,5 +1,7 @@
 #include "io/csv.h"
 
+#include <cmath>
+
 #include "io/input_file.h"
 #include "io/number_format.h"
 
@@ -39,13 +41,13 @@ CsvWriter& CsvWriter::Text(std::string_view text) {
 
 CsvWriter& CsvWriter::Number(double value) {
   Separator();
-  out_ << FormatNumber(value);
+  if (std::isfinite(value)) out_ << FormatNumber(value);
   return *this;
 }
 
 CsvWriter& CsvWriter::NumberAtResolution(double value, double resolution) {
   Separator();
-  out_ << FormatAtResolution(value, resolution);
+  if (std::isfinite(value)) out_ << FormatAtResolution(value, resolution);
   return *this;
 }
 

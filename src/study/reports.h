@@ -33,9 +33,22 @@ void WriteIterationsCsv(const RunStatistics& statistics, std::ostream& out);
 void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out);
 
 // manifest.json: tool, commit, the resolved study and its hash, seed,
-// samples, threads, wall time, rate, the statistics' methods, and `reports`.
+// samples, threads, wall time, rate, the statistics' methods, and `reports`;
+// `run_warnings` join the study's warnings.
 std::string ManifestJson(const Study& study, const RunSummary& run,
-                         const std::vector<std::string>& reports, const RunStatistics* statistics);
+                         const std::vector<std::string>& reports, const RunStatistics* statistics,
+                         const std::vector<std::string>& run_warnings = {});
+
+// One line per statistic (stage x metric, calibration frame) that holds
+// values beyond the statistics' exact range: how many, and what that leaves
+// out of the reports (the mean and std, quantiles among them). Empty for
+// any sane run.
+std::vector<std::string> OutOfRangeWarnings(const RunStatistics& statistics);
+
+// A statistic for the terminal, with `digits` decimals; a value beyond the
+// statistics' range (+infinity) is "beyond 16384", an unknown one (NaN)
+// "unknown", and an absurdly large one is printed in full, never cut.
+std::string ShownStatistic(double value, int digits = 4);
 
 // The process's peak resident memory so far (MB), for the manifest.
 double PeakMemoryMb();
@@ -43,11 +56,20 @@ double PeakMemoryMb();
 // The default report folder: reports/<study name>/.
 std::string DefaultReportDirectory(const Study& study);
 
-// A study's report folder being written: every file goes to a temporary and
-// the whole set is renamed into place by Commit(), after manifest.json.
+// Before any work: checks that `directory` (empty: the default) can take
+// a new report set. It must be absent, empty, or an earlier posebudget
+// report folder (its manifest.json names the tool), because Commit()
+// replaces the folder as a whole: anything else is refused (InputError)
+// rather than swapped away. Then probes it with a real file
+// (ProbeDirectoryReplacement): EnvironmentError if it cannot be written.
+void CheckReportFolder(const Study& study, const std::string& directory);
+
+// A study's report folder being written: the files are collected in memory
+// and Commit() writes manifest.json last and swaps the whole set in
+// (AtomicDirectory): the folder holds the old set or the new one, whole.
 class ReportWriter {
  public:
-  // `directory` empty: reports/<study name>/. Creates the folder.
+  // `directory` empty: reports/<study name>/. Touches nothing on disk.
   ReportWriter(const Study& study, const std::string& directory);
   std::ostream& Open(const std::string& name);
   // summary.csv, holes.csv, iterations.csv and calibration.csv.
@@ -57,15 +79,19 @@ class ReportWriter {
 
   const std::string& directory() const { return directory_; }
   const std::vector<std::string>& names() const { return names_; }
+  // A warning about the run for the manifest (and warnings()), e.g. the
+  // OutOfRangeWarnings of a run whose statistics are not Commit()'s.
+  void AddWarning(const std::string& warning) { warnings_.push_back(warning); }
+  // After Commit(): those and the OutOfRangeWarnings of its statistics, for
+  // stderr.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   const Study& study_;
   std::string directory_;
   std::vector<std::string> names_;
-  AtomicFileSet files_;
+  std::vector<std::string> warnings_;
+  AtomicDirectory files_;
 };
-
-// Creates `directory` (and parents); throws InputError if it cannot.
-void EnsureDirectory(const std::string& directory);
 
 }  // namespace posebudget

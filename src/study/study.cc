@@ -16,6 +16,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A path (or "(inline)") for the manifest's `files` map: always text, even
+// when it reads as a number (a piece file named 0123).
+ConfigNode PathNode(const std::string& text) {
+  ConfigNode node = ConfigNode::Scalar(text);
+  node.quoted = true;
+  return node;
+}
+
 const std::vector<std::string> kStudyTypes = {"monte_carlo", "budget", "layouts", "sweep"};
 const char* const kPieces[] = {"robot", "tracker", "end_effector", "workpiece", "cell", "errors"};
 
@@ -36,7 +44,7 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
           path_node.mark, key_path,
           missing ? "file not found: " + path : "cannot read " + path + ": " + problem);
     }
-    files->Set(key, ConfigNode::Scalar(path));
+    files->Set(key, PathNode(path));
     return ParseConfigText(content, path);
   };
   if (node->kind == ConfigNode::Kind::kScalar) return load(*node, study.KeyPath(key));
@@ -45,7 +53,7 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
   }
   const ConfigNode* file = node->Find("file");
   if (!file) {
-    files->Set(key, ConfigNode::Scalar("(inline)"));
+    files->Set(key, PathNode("(inline)"));
     return *node;
   }
   if (file->kind != ConfigNode::Kind::kScalar) {

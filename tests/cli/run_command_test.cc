@@ -5,6 +5,7 @@
 
 #include "io/csv.h"
 #include "support/run_command.h"
+#include "support/strict_json.h"
 
 namespace posebudget {
 namespace {
@@ -48,6 +49,7 @@ TEST_F(RunCommandTest, WritesEveryReportWithHeadersAndUnits) {
   EXPECT_EQ(holes.size(), 1u + 55);
   EXPECT_EQ(holes[0].fields[1], "x_mm");
   const std::string manifest = ReadWholeFile(out / "manifest.json");
+  EXPECT_EQ(testing::StrictJsonError(manifest), "");
   for (const char* key :
        {"\"git_commit\"", "\"study_sha256\"", "\"seed\": 20261213", "\"samples\": 40",
         "\"threads\"", "\"wall_time_s\"", "\"samples_per_s\"", "\"quantile_method\"",
@@ -88,6 +90,7 @@ TEST_F(RunCommandTest, InterruptedRunWritesNothing) {
     const fs::path out = directory_ / ("out" + std::to_string(signal));
     fs::create_directories(out);
     testing::WriteWholeFile(out / "summary.csv", "earlier run\n");
+    testing::WriteWholeFile(out / "manifest.json", "{\"tool\": \"posebudget\"}\n");
     const auto result = testing::RunAndSignalWhen(
         {"run", kBaseline, "--samples", "50000000", "--progress", "--out", out.string()},
         "running monte_carlo study", signal);
@@ -95,7 +98,7 @@ TEST_F(RunCommandTest, InterruptedRunWritesNothing) {
     EXPECT_NE(result.err.find("interrupted after"), std::string::npos) << result.err;
     EXPECT_NE(result.err.find("no reports were written"), std::string::npos) << result.err;
     EXPECT_EQ(ReadWholeFile(out / "summary.csv"), "earlier run\n");
-    EXPECT_EQ(std::distance(fs::directory_iterator(out), {}), 1);
+    EXPECT_EQ(std::distance(fs::directory_iterator(out), {}), 2);
   }
 }
 
