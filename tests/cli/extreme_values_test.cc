@@ -1,5 +1,5 @@
-// Inputs that pass validation but are absurd (reference holes off by 1e300
-// mm, every error source thousands of times its default) must not lose the
+// Inputs that pass validation but are absurd (reference holes off by a
+// kilometre, every error source thousands of times its default) must not lose the
 // run at the end: every study type runs to the end, exits 0, writes reports
 // without a NaN or an inf, and its manifest says what fell outside the
 // statistics' range or diverged.
@@ -22,7 +22,7 @@ using testing::RunPosebudget;
 const std::string kSource = POSEBUDGET_SOURCE_DIR;
 
 // Every source at thousands of times its default (kilometre-scale robot
-// errors, 20 000 K of temperature swing).
+// errors, 1000 K of temperature swing: the largest accepted).
 const char* const kHugeErrors = R"(errors:
   file: CONFIGS/errors/shop_floor.yaml
   reference_holes: {position_mm: {max: 1500}}
@@ -33,11 +33,11 @@ const char* const kHugeErrors = R"(errors:
                      theta_offset_deg: {normal: 400}, beta_deg: {normal: 400}}
   robot_repeatability: {rp_mm: 800, orientation_deg: {normal: 20}}
   flange_seats: {position_mm: {normal: 100}, reseat_mm: {normal: 30}}
-  temperature: {delta_k: {uniform: 20000}}
+  temperature: {delta_k: {uniform: 1000}}
 )";
 const char* const kFarReferenceHoles = R"(errors:
   file: CONFIGS/errors/shop_floor.yaml
-  reference_holes: {position_mm: {max: 1e300}}
+  reference_holes: {position_mm: {max: 1e6}}
 )";
 
 class ExtremeValuesTest : public ::testing::Test {
@@ -53,8 +53,8 @@ class ExtremeValuesTest : public ::testing::Test {
     text = std::regex_replace(text, std::regex("errors: \\S+\\n"),
                               std::regex_replace(errors, std::regex("CONFIGS"), "../configs"));
     text = std::regex_replace(text, std::regex("\\.\\./configs/"), kSource + "/configs/");
-    text = std::regex_replace(text, std::regex("samples: \\d+"),
-                              "samples: " + std::to_string(samples));
+    text = std::regex_replace(text, std::regex("(\\s)samples: \\d+"),
+                              "$1samples: " + std::to_string(samples));
     for (const auto& [pattern, replacement] : extra) {
       text = std::regex_replace(text, std::regex(pattern), replacement);
     }
@@ -89,12 +89,19 @@ class ExtremeValuesTest : public ::testing::Test {
   }
 };
 
-// Every sample's calibration diverges (the reference holes are 1e300 mm
-// off): counted as a calibration failure "diverged", never a NaN.
-TEST_F(ExtremeValuesTest, ReferenceHolesOff1e300Diverge) {
+// Reference holes a kilometre off (the largest bound accepted): the run
+// ends, and what fell outside the statistics is counted, never a NaN. A
+// bound that is not physically representable (1e300 mm) is refused at
+// validation instead.
+TEST_F(ExtremeValuesTest, ReferenceHolesAKilometreOffRunToTheEnd) {
   const auto [manifest, err] = RunToTheEnd(Study("baseline", kFarReferenceHoles, 8));
-  EXPECT_NE(manifest.find("\"calibration_failures\": 8,"), std::string::npos) << manifest;
-  EXPECT_NE(manifest.find("\"step\": \"diverged\""), std::string::npos);
+  EXPECT_NE(manifest.find("\"values_beyond_range\""), std::string::npos) << manifest;
+  std::string far = kFarReferenceHoles;
+  far.replace(far.find("1e6"), 3, "1e300");
+  const auto refused = RunPosebudget("validate '" + Study("baseline", far, 8).string() + "'");
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("errors.reference_holes.position_mm.max"), std::string::npos)
+      << refused.err;
 }
 
 // Frame errors beyond 16 m: counted, reported in the manifest and on stderr.
@@ -109,14 +116,14 @@ TEST_F(ExtremeValuesTest, HugeErrorsAreCountedBeyondTheRange) {
 
 // The other study types, on the same absurd inputs: the paired differences
 // of a layout without a drilled hole are unknown (empty), a sweep point of
-// 1e300 is a point with nothing drilled.
+// a kilometre is a point with nothing drilled.
 TEST_F(ExtremeValuesTest, EveryStudyTypeRunsToTheEnd) {
   RunToTheEnd(Study("budget", kHugeErrors, 6));
   RunToTheEnd(Study(
       "layouts", kHugeErrors, 6,
       {{"leave_one_out: true", "leave_one_out: false"}, {"move_step_mm: 5", "move_step_mm: 0"}}));
   RunToTheEnd(Study("sweep", "errors: CONFIGS/errors/shop_floor.yaml\n", 6,
-                    {{"values: \\[.*\\]", "values: [0.1, 1e300]"},
+                    {{"values: \\[.*\\]", "values: [0.1, 1e6]"},
                      {"tolerance: 0.002", "tolerance: 0.002\n    max_refinements: 1"}}));
 }
 

@@ -29,7 +29,7 @@ const std::string kBaseline = kSource + "/studies/baseline.yaml";
 const std::string kBinary = POSEBUDGET_BINARY;
 // A sample count no test could finish: a check that passes with it ran
 // before the samples.
-const std::string kEndless = " --samples 1000000000 --quiet";
+const std::string kEndless = " --samples 50000000 --quiet";
 
 using ReportSet = std::map<std::string, std::string>;  // file name -> content
 
@@ -230,13 +230,13 @@ TEST_F(ReportFolderTest, AReadOnlyOrFullFileSystemIsAnEnvironmentError) {
       // Read-only: refused before any work.
       "mount -t tmpfs -o ro,size=256k none \"$M\"\n" +
       run +
-      " --samples 1000000000 --out \"$M/out\" 2>&1; echo \"ro=$?\"\n"
+      " --samples 50000000 --out \"$M/out\" 2>&1; echo \"ro=$?\"\n"
       "umount \"$M\"\n"
       // Full: refused before any work.
       "mount -t tmpfs -o size=256k none \"$M\"\n"
       "dd if=/dev/zero of=\"$M/fill\" bs=4k 2>/dev/null\n" +
       run +
-      " --samples 1000000000 --out \"$M/out\" 2>&1; echo \"full=$?\"\n"
+      " --samples 50000000 --out \"$M/out\" 2>&1; echo \"full=$?\"\n"
       "ls -A \"$M\" | tr '\\n' ' '; echo\n"
       "umount \"$M\"\n"
       // Almost full: the probe passes, the commit runs out of space. The
