@@ -4,20 +4,34 @@
 #
 #   scripts/setup.sh              Release build in build/
 #   scripts/setup.sh --sanitize   AddressSanitizer + UBSan build in build-sanitize/
+#   scripts/setup.sh --browser    also what the browser test of report.html needs:
+#                                 Debian's chromium, and playwright-core (pinned in
+#                                 tests/browser/package-lock.json) in tests/browser/node_modules
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 build_dir=build
 cmake_args=(-DCMAKE_BUILD_TYPE=Release)
-if [[ "${1:-}" == "--sanitize" ]]; then
-  build_dir=build-sanitize
-  # Optimised but instrumented: the statistical tests run many samples.
-  cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DPOSEBUDGET_SANITIZE=ON
-              -DPOSEBUDGET_BUILD_BENCHMARKS=OFF)
-fi
+browser=0
+for argument in "$@"; do
+  case "$argument" in
+    --sanitize)
+      build_dir=build-sanitize
+      # Optimised but instrumented: the statistical tests run many samples.
+      cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DPOSEBUDGET_SANITIZE=ON
+                  -DPOSEBUDGET_BUILD_BENCHMARKS=OFF)
+      ;;
+    --browser) browser=1 ;;
+    *) echo "setup: unknown option $argument" >&2; exit 2 ;;
+  esac
+done
 
 packages=(build-essential cmake libeigen3-dev libceres-dev libnlopt-cxx-dev libyaml-cpp-dev
           libcli11-dev librandom123-dev libgtest-dev libbenchmark-dev)
+if ((browser)); then
+  packages+=(chromium)
+  command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
+fi
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
@@ -30,6 +44,16 @@ if ((${#missing[@]})); then
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
     "${missing[@]}" >/dev/null
+fi
+
+if ((browser)); then
+  # npm ci only when the installed tree is missing or older than the lock.
+  lock=tests/browser/package-lock.json
+  installed=tests/browser/node_modules/.package-lock.json
+  if [[ ! -f "$installed" || "$lock" -nt "$installed" ]]; then
+    echo "setup: npm ci in tests/browser" >&2
+    (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  fi
 fi
 
 cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null

@@ -5,7 +5,7 @@
 #   scripts/test.sh --sanitize   the same tests under AddressSanitizer + UBSan
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh "$@"
+scripts/setup.sh --browser "$@"  # the browser test of report.html needs Chromium
 build_dir=build
 [[ "${1:-}" == "--sanitize" ]] && build_dir=build-sanitize
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}

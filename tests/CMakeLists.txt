@@ -25,7 +25,7 @@ function(posebudget_test stage)
 endfunction()
 
 foreach(stage geometry random metrology robot calibration compensation simulation
-              statistics study io cli)
+              statistics study report io cli)
   posebudget_test(${stage})
 endforeach()
 
@@ -39,4 +39,20 @@ if(POSEBUDGET_BUILD_BENCHMARKS)
     set_target_properties(posebudget_benchmarks PROPERTIES
                           RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   endif()
+endif()
+
+# report.html in headless Chromium (tests/browser/report_test.mjs): runs the
+# example studies with few samples, opens each page offline and checks it.
+# Exits 77 (skipped, with the reason) when Chromium or playwright-core is
+# missing; scripts/setup.sh --browser installs both.
+find_program(POSEBUDGET_NODE node)
+if(POSEBUDGET_NODE)
+  add_test(NAME browser_report_pages
+           COMMAND ${POSEBUDGET_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.mjs
+                   $<TARGET_FILE:posebudget> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/browser_output)
+  set_tests_properties(browser_report_pages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200
+                       LABELS browser)
+else()
+  message(STATUS "node not found: the browser test of report.html is not registered")
 endif()

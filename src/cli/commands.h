@@ -11,6 +11,7 @@ namespace posebudget::cli {
 using CommandAction = std::function<int()>;
 
 CommandAction AddMatchCommand(CLI::App& app);
+CommandAction AddReportCommand(CLI::App& app);
 CommandAction AddRunCommand(CLI::App& app);
 CommandAction AddValidateCommand(CLI::App& app);
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   actions.push_back(cli::AddRunCommand(app));
   actions.push_back(cli::AddValidateCommand(app));
   actions.push_back(cli::AddMatchCommand(app));
+  actions.push_back(cli::AddReportCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -18,6 +18,7 @@ struct RunArguments {
   int threads = 0;
   std::string out;
   bool quiet = false;
+  bool no_html = false;
 };
 
 void PrintWarnings(const Study& study) {
@@ -41,6 +42,8 @@ CommandAction AddRunCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   command->add_option("--out", args->out, "Report folder (default reports/<study name>/)");
   command->add_flag("--quiet", args->quiet, "No progress line and no summary");
+  command->add_flag("--no-html", args->no_html,
+                    "Do not write report.html (the HTML report) beside the CSVs");
   return [command, args]() -> int {
     if (!command->parsed()) return -1;
     Study study = LoadStudy(args->study_file);
@@ -53,6 +56,7 @@ CommandAction AddRunCommand(CLI::App& app) {
     StudyRunOptions options;
     options.output_directory = args->out;
     options.threads = args->threads;
+    options.write_html = !args->no_html;
     options.interrupt = &InterruptRequested();
     if (progress.active()) {
       options.progress = [&progress](std::int64_t done, std::int64_t) { progress.Update(done); };

@@ -47,6 +47,11 @@ AtomicFileSet::~AtomicFileSet() = default;
 
 std::ostream& AtomicFileSet::Open(const std::string& path) { return contents_[path]; }
 
+std::string AtomicFileSet::Content(const std::string& path) const {
+  const auto it = contents_.find(path);
+  return it == contents_.end() ? std::string() : it->second.str();
+}
+
 void AtomicFileSet::Commit() {
   std::vector<std::pair<std::string, std::string>> staged;  // temporary, final
   try {

@@ -21,6 +21,8 @@ class AtomicFileSet {
   // The stream that collects `path`'s content. Nothing touches the disk
   // before Commit().
   std::ostream& Open(const std::string& path);
+  // What has been written to `path`'s stream so far ("" if never opened).
+  std::string Content(const std::string& path) const;
 
   // Writes every file to its temporary, fsyncs it, then renames all into
   // place. Throws std::runtime_error (naming the file and errno text) if a

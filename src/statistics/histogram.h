@@ -48,11 +48,14 @@ class Histogram {
   double ResolutionAt(double x) const;
 
   std::size_t memory_bins() const { return counts_.size(); }
+  // Read access to the layout's bins, for reports that draw the histogram:
+  // bin i holds the values in [LowerEdge(i), LowerEdge(i + 1)).
+  std::uint32_t bin_count(std::size_t bin) const { return counts_[bin]; }
+  double LowerEdge(std::size_t bin) const;
   bool operator==(const Histogram& other) const;
 
  private:
   std::size_t BinOf(double x) const;
-  double LowerEdge(std::size_t bin) const;
 
   HistogramLayout layout_;
   std::size_t fine_bins_;

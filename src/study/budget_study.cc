@@ -232,7 +232,7 @@ StudyOutcome RunBudgetStudy(const Study& study, const StudyRunOptions& options) 
   outcome.interrupted = progress.interrupted();
   if (outcome.interrupted) return outcome;
 
-  ReportWriter writer(study, options.output_directory);
+  ReportWriter writer(study, options.output_directory, options.write_html);
   WriteBudgetCsv(study, analysis, writer.Open("budget.csv"));
   writer.WriteRunReports(analysis.all_on.statistics);
   writer.Commit(progress.Total(), &analysis.all_on.statistics);

@@ -321,7 +321,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   outcome.samples_total = progress.total();
   outcome.interrupted = progress.interrupted();
   if (outcome.interrupted) return outcome;
-  ReportWriter writer(study, options.output_directory);
+  ReportWriter writer(study, options.output_directory, options.write_html);
   writer.Open("layouts.csv") << layouts_csv.str();
   writer.Open("layout_holes.csv") << holes_csv.str();
   if (settings.leave_one_out) writer.Open("leave_one_out.csv") << loo_csv.str();

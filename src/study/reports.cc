@@ -7,6 +7,8 @@
 #include "io/input_error.h"
 #include "io/json_writer.h"
 #include "io/sha256.h"
+#include "report/report_page.h"
+#include "study/histogram_report.h"
 #include "version.h"
 
 namespace posebudget {
@@ -232,8 +234,10 @@ void EnsureDirectory(const std::string& directory) {
   }
 }
 
-ReportWriter::ReportWriter(const Study& study, const std::string& directory)
-    : study_(study), directory_(directory.empty() ? DefaultReportDirectory(study) : directory) {
+ReportWriter::ReportWriter(const Study& study, const std::string& directory, bool write_html)
+    : study_(study),
+      directory_(directory.empty() ? DefaultReportDirectory(study) : directory),
+      write_html_(write_html) {
   EnsureDirectory(directory_);
 }
 
@@ -247,11 +251,22 @@ void ReportWriter::WriteRunReports(const RunStatistics& statistics) {
   WriteHolesCsv(study_, statistics, Open("holes.csv"));
   WriteIterationsCsv(statistics, Open("iterations.csv"));
   WriteCalibrationCsv(statistics, Open("calibration.csv"));
+  WriteHistogramsCsv(statistics, Open("histograms.csv"));  // study/histogram_report.h
 }
 
 void ReportWriter::Commit(const RunSummary& run, const RunStatistics* statistics) {
+  if (write_html_) names_.push_back("report.html");
   names_.push_back("manifest.json");
   files_.Open(directory_ + "/manifest.json") << ManifestJson(study_, run, names_, statistics);
+  // The HTML report hook: the page is built from the staged contents, so it
+  // shows exactly the files committed with it.
+  if (write_html_) {
+    ReportFiles staged;
+    for (const std::string& name : names_) {
+      if (name != "report.html") staged[name] = files_.Content(directory_ + "/" + name);
+    }
+    files_.Open(directory_ + "/report.html") << BuildReportHtml(staged, directory_);
+  }
   files_.Commit();
 }
 

@@ -48,11 +48,14 @@ std::string DefaultReportDirectory(const Study& study);
 class ReportWriter {
  public:
   // `directory` empty: reports/<study name>/. Creates the folder.
-  ReportWriter(const Study& study, const std::string& directory);
+  // `write_html`: Commit() also writes report.html (report/report_page.h),
+  // built from the staged files, as part of the same set.
+  ReportWriter(const Study& study, const std::string& directory, bool write_html = true);
   std::ostream& Open(const std::string& name);
-  // summary.csv, holes.csv, iterations.csv and calibration.csv.
+  // summary.csv, holes.csv, iterations.csv, calibration.csv and histograms.csv.
   void WriteRunReports(const RunStatistics& statistics);
-  // Writes manifest.json (listing every file, itself included) and commits.
+  // Writes manifest.json (listing every file, itself included), then
+  // report.html unless disabled, and commits.
   void Commit(const RunSummary& run, const RunStatistics* statistics);
 
   const std::string& directory() const { return directory_; }
@@ -63,6 +66,7 @@ class ReportWriter {
   std::string directory_;
   std::vector<std::string> names_;
   AtomicFileSet files_;
+  bool write_html_ = true;  // the HTML report hook
 };
 
 // Creates `directory` (and parents); throws InputError if it cannot.

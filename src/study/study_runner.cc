@@ -64,7 +64,7 @@ StudyOutcome RunMonteCarloStudy(const Study& study, const StudyRunOptions& optio
   outcome.samples_total = study.samples;
   outcome.interrupted = result.summary.interrupted;
   if (outcome.interrupted) return outcome;
-  ReportWriter writer(study, options.output_directory);
+  ReportWriter writer(study, options.output_directory, options.write_html);
   writer.WriteRunReports(result.statistics);
   writer.Commit(result.summary, &result.statistics);
   outcome.directory = writer.directory();

@@ -14,6 +14,7 @@ namespace posebudget {
 struct StudyRunOptions {
   std::string output_directory;  // empty: reports/<study name>/
   int threads = 0;               // 0: all
+  bool write_html = true;        // report.html beside the CSVs (run --no-html: false)
   const std::atomic<bool>* interrupt = nullptr;
   // Progress of the whole study in samples simulated (studies made of
   // several runs count all of them): (done, total).

@@ -148,7 +148,7 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
   outcome.interrupted = progress.interrupted();
   if (outcome.interrupted) return outcome;
 
-  ReportWriter writer(study, options.output_directory);
+  ReportWriter writer(study, options.output_directory, options.write_html);
   {
     CsvWriter csv(writer.Open("sweep.csv"));
     std::vector<std::string> header;

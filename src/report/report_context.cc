@@ -1,0 +1,174 @@
+#include "report/report_context.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "io/input_error.h"
+#include "io/number_format.h"
+
+namespace posebudget {
+
+ReportContext::ReportContext(const ReportFiles& files, const std::string& folder)
+    : files_(files), folder_(folder) {
+  const auto it = files_.find("manifest.json");
+  if (it == files_.end()) {
+    throw InputError(folder + " is not a posebudget report folder: it has no manifest.json");
+  }
+  try {
+    manifest_ = ParseJson(it->second, folder + "/manifest.json");
+  } catch (const JsonError& error) {
+    throw InputError(error.what());
+  }
+  if (!manifest_.is_object()) {
+    throw InputError(folder + "/manifest.json:1:1: expected a JSON object");
+  }
+  const JsonValue* type = manifest_.Find("study_type");
+  if (!type || !type->is_string() || type->string().empty()) {
+    throw InputError(folder + "/manifest.json: no 'study_type' string: not a posebudget manifest");
+  }
+}
+
+std::string ReportContext::study_type() const { return manifest_.Find("study_type")->string(); }
+
+const CsvTable* ReportContext::Table(const std::string& name) const {
+  const auto cached = tables_.find(name);
+  if (cached != tables_.end()) return cached->second.get();
+  const auto it = files_.find(name);
+  if (it == files_.end()) return nullptr;
+  auto table = std::make_unique<CsvTable>(folder_ + "/" + name, it->second);
+  return tables_.emplace(name, std::move(table)).first->second.get();
+}
+
+const CsvTable& ReportContext::RequireTable(const std::string& name) const {
+  const CsvTable* table = Table(name);
+  if (!table) {
+    throw InputError(folder_ + "/" + name + ": missing; a " + study_type() +
+                     " report folder has it");
+  }
+  return *table;
+}
+
+SectionBuilder FindSectionBuilder(const std::string& study_type) {
+  // New study types add one line here and one <type>_sections.cc.
+  static const std::map<std::string, SectionBuilder> kBuilders = {
+      {"monte_carlo", &MonteCarloSections},
+      {"budget", &BudgetSections},
+      {"layouts", &LayoutSections},
+      {"sweep", &SweepSections},
+  };
+  const auto it = kBuilders.find(study_type);
+  return it == kBuilders.end() ? nullptr : it->second;
+}
+
+JsonValue SpecFromTemplate(const std::string& json_template,
+                           const std::vector<std::pair<std::string, std::string>>& values) {
+  std::string text = json_template;
+  for (const auto& [key, value] : values) {
+    const std::string token = "@" + key + "@";
+    for (std::size_t at = text.find(token); at != std::string::npos;
+         at = text.find(token, at + value.size())) {
+      text.replace(at, token.size(), value);
+    }
+  }
+  // A template error is a bug in posebudget, not bad input: let JsonError
+  // (a runtime_error) surface as an internal error.
+  return ParseJson(text, "built-in chart template");
+}
+
+std::string HtmlEscape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string Fixed(double value, int decimals) { return FormatFixed(value, decimals); }
+
+std::string ValueSpan(double value, int decimals) {
+  return "<span class=\"value\">" + Fixed(value, decimals) + "</span>";
+}
+
+std::string WithUncertainty(const CsvTable& table, std::size_t row, const std::string& column,
+                            int decimals, const std::string& unit) {
+  const std::size_t c = table.RequireColumn(column);
+  std::string out = ValueSpan(table.Number(row, c), decimals) + HtmlEscape(unit);
+  if (const auto u = table.Column(column + "_u")) {
+    if (const auto value = table.OptionalNumber(row, *u)) {
+      out += " ± " + Fixed(*value, decimals) + HtmlEscape(unit);
+    }
+  }
+  const auto lo = table.Column(column + "_ci_lo");
+  const auto hi = table.Column(column + "_ci_hi");
+  if (lo && hi) {
+    const auto l = table.OptionalNumber(row, *lo);
+    const auto h = table.OptionalNumber(row, *hi);
+    if (l && h) {
+      out += " [" + Fixed(*l, decimals) + ", " + Fixed(*h, decimals) + "]" + HtmlEscape(unit);
+    }
+  }
+  return out;
+}
+
+JsonValue ReferenceHoleValues(const JsonValue* holes, const std::string& layout) {
+  JsonValue values = JsonValue::MakeArray();
+  if (!holes || !holes->is_array()) return values;
+  for (const JsonValue& hole : holes->items()) {
+    const JsonValue* id = hole.Find("id");
+    const JsonValue* p = hole.Find("position_mm");
+    if (!p || !p->is_array() || p->items().size() < 2 || !p->items()[0].is_number() ||
+        !p->items()[1].is_number()) {
+      continue;
+    }
+    JsonValue v = JsonValue::MakeObject();
+    v.Set("id", id && id->is_string() ? id->string() : std::string("?"));
+    v.Set("x_mm", p->items()[0]);
+    v.Set("y_mm", p->items()[1]);
+    v.Set("layout", layout);
+    values.Push(std::move(v));
+  }
+  return values;
+}
+
+std::pair<int, int> EqualAspectSize(double x_span, double y_span, int max_width, int max_height) {
+  x_span = std::max(x_span, 1e-9);
+  y_span = std::max(y_span, 1e-9);
+  const double scale = std::min(max_width / x_span, max_height / y_span);
+  return {std::max(120, static_cast<int>(std::lround(x_span * scale))),
+          std::max(120, static_cast<int>(std::lround(y_span * scale)))};
+}
+
+void Extent::Add(double x, double y) {
+  if (empty) {
+    x_min = x_max = x;
+    y_min = y_max = y;
+    empty = false;
+    return;
+  }
+  x_min = std::min(x_min, x);
+  x_max = std::max(x_max, x);
+  y_min = std::min(y_min, y);
+  y_max = std::max(y_max, y);
+}
+
+}  // namespace posebudget

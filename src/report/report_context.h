@@ -1,0 +1,125 @@
+// What a study type's report section is built from, and what it gives back.
+// A section builder reads the report folder's files (already read into
+// memory: the CSVs by header, manifest.json parsed) and returns HTML text
+// and Vega-Lite chart specs; report_page.cc lays them out and inlines the
+// data and the chart library.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/json_value.h"
+#include "report/csv_table.h"
+
+namespace posebudget {
+
+// File name -> content, e.g. "summary.csv" -> its text; "manifest.json".
+using ReportFiles = std::map<std::string, std::string>;
+
+struct ChartBlock {
+  std::string title;
+  std::string how_to_read_html;       // a sentence or two under the title
+  JsonValue spec;                     // a Vega-Lite spec; data by name: {"name": "holes.csv"}
+  std::vector<std::string> datasets;  // the report files the spec reads by name
+};
+
+struct ReportSection {
+  std::string title;
+  std::string intro_html;
+  std::vector<ChartBlock> charts;
+  std::string tables_html;  // below the charts
+};
+
+// One answer in words at the head of the page. `source`, `match`, `column`
+// and `value` say where the number comes from (the browser test checks the
+// page against the CSV with them); `text` is what the reader sees.
+struct Headline {
+  std::string text_html;                                   // holds the number in a ValueSpan
+  std::string source;                                      // e.g. "summary.csv"
+  std::vector<std::pair<std::string, std::string>> match;  // row selector
+  std::string column;
+  std::string value;  // the cell, verbatim
+  int decimals = 2;   // how the number is shown in the text
+};
+
+class ReportContext {
+ public:
+  // `folder` only names files in messages. Throws InputError if
+  // manifest.json is missing or not valid JSON.
+  ReportContext(const ReportFiles& files, const std::string& folder);
+
+  const JsonValue& manifest() const { return manifest_; }
+  std::string study_type() const;
+  bool Has(const std::string& name) const { return files_.count(name) > 0; }
+  // The file parsed as CSV (cached); nullptr if the folder has no such file.
+  const CsvTable* Table(const std::string& name) const;
+  // As Table(), but InputError if the file is missing.
+  const CsvTable& RequireTable(const std::string& name) const;
+  const ReportFiles& files() const { return files_; }
+  const std::string& folder() const { return folder_; }
+
+  // Every section's headlines, collected for the head of the page.
+  mutable std::vector<Headline> headlines;
+
+ private:
+  const ReportFiles& files_;
+  std::string folder_;
+  JsonValue manifest_;
+  mutable std::map<std::string, std::unique_ptr<CsvTable>> tables_;
+};
+
+// A study type's sections.
+using SectionBuilder = std::vector<ReportSection> (*)(const ReportContext&);
+
+// The builder registered for `study_type`, or nullptr (the page then shows
+// every CSV as a table; see GenericSections).
+SectionBuilder FindSectionBuilder(const std::string& study_type);
+
+// The builders, one per study type (report/<type>_sections.cc).
+std::vector<ReportSection> MonteCarloSections(const ReportContext& context);
+std::vector<ReportSection> BudgetSections(const ReportContext& context);
+std::vector<ReportSection> LayoutSections(const ReportContext& context);
+std::vector<ReportSection> SweepSections(const ReportContext& context);
+std::vector<ReportSection> GenericSections(const ReportContext& context);
+
+// Shared pieces.
+// The charts of one Monte Carlo run (summary, holes, histograms, iterations,
+// calibration) and its headlines; budget and layouts studies show them for
+// their baseline run.
+ReportSection RunSection(const ReportContext& context, const std::string& title);
+// The panel map: `dataset`'s holes at x_mm, y_mm (design, in O), coloured by
+// a selectable per-hole column, with `reference_holes` (ReferenceHoleValues)
+// drawn; `layout` non-empty keeps only the rows of that layout.
+ChartBlock PanelMapChart(const ReportContext& context, const std::string& dataset,
+                         const std::string& layout, const JsonValue& reference_holes,
+                         const std::string& title);
+// A Vega-Lite spec from a JSON template, with each "@KEY@" replaced by the
+// given JSON text (use JsonQuote for strings, FormatNumber for numbers).
+JsonValue SpecFromTemplate(const std::string& json_template,
+                           const std::vector<std::pair<std::string, std::string>>& values = {});
+// HTML-escaped text.
+std::string HtmlEscape(const std::string& text);
+// A number with `decimals` decimals, for the text of the page.
+std::string Fixed(double value, int decimals);
+// <span class="value">x</span>: the number a headline is checked by.
+std::string ValueSpan(double value, int decimals);
+// HTML: the value (in a ValueSpan), then "± u" or "[lo, hi]" when `table` has `<column>_u` or
+// `<column>_ci_lo`/`_ci_hi` for the row: the uncertainty the reports carry.
+std::string WithUncertainty(const CsvTable& table, std::size_t row, const std::string& column,
+                            int decimals, const std::string& unit);
+// The reference holes of a variant list entry or of the workpiece, as
+// Vega-Lite inline values [{id, x_mm, y_mm, layout}].
+JsonValue ReferenceHoleValues(const JsonValue* holes, const std::string& layout);
+// Plot size with equal scales on x and y for points spanning the ranges.
+std::pair<int, int> EqualAspectSize(double x_span, double y_span, int max_width, int max_height);
+// The bounding box (x_min, x_max, y_min, y_max) of x_mm / y_mm of a table
+// and of extra points.
+struct Extent {
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+  bool empty = true;
+  void Add(double x, double y);
+};
+
+}  // namespace posebudget

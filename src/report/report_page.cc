@@ -1,0 +1,332 @@
+#include "report/report_page.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/atomic_files.h"
+#include "io/input_error.h"
+#include "io/number_format.h"
+#include "report/embedded_files.h"
+
+namespace posebudget {
+namespace {
+
+const char* kStyle = R"json(
+:root { --ink: #1d2733; --muted: #5b6673; --rule: #d8dde3; --accent: #2b5c8a; }
+* { box-sizing: border-box; }
+body { font: 14px/1.45 system-ui, -apple-system, "Segoe UI", Roboto, "DejaVu Sans", sans-serif;
+       color: var(--ink); margin: 0 auto; max-width: 1100px; padding: 24px 28px 60px; }
+h1 { font-size: 24px; margin: 0 0 4px; }
+h2 { font-size: 19px; margin: 34px 0 8px; padding-bottom: 4px; border-bottom: 2px solid var(--accent); }
+h3 { font-size: 15px; margin: 0 0 4px; }
+.subtitle { color: var(--muted); margin: 0 0 14px; }
+table.facts, table.limits, table.data { border-collapse: collapse; margin: 6px 0 12px; }
+table.facts td, table.facts th, table.limits td, table.limits th, table.data td, table.data th {
+  border-bottom: 1px solid var(--rule); padding: 3px 10px 3px 0; text-align: left; vertical-align: top; }
+table.facts th, table.limits th { color: var(--muted); font-weight: 600; white-space: nowrap; }
+table.data { font-size: 12px; font-variant-numeric: tabular-nums; }
+code, .mono { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 12px; }
+.headlines { background: #f3f7fb; border-left: 4px solid var(--accent); padding: 10px 16px 10px 30px; margin: 10px 0 16px; }
+.headlines li { margin: 3px 0; }
+.chart-block { margin: 18px 0 26px; padding: 12px 0 0; border-top: 1px solid var(--rule); }
+.how { color: var(--muted); margin: 0 0 8px; max-width: 80ch; }
+.chart { min-height: 60px; }
+.chart-error { color: #b00020; font-weight: 600; }
+.note { color: var(--muted); font-style: italic; }
+.warnings li { color: #8a4b00; }
+@media print {
+  body { max-width: none; padding: 0; font-size: 11px; }
+  .chart-block, .table-block, .headlines, table.limits { break-inside: avoid; page-break-inside: avoid; }
+  h2 { break-after: avoid; page-break-after: avoid; }
+  .vega-embed details, .vega-embed .vega-actions, .vega-bindings { display: none !important; }
+  .vega-embed { padding-right: 0 !important; }
+  .chart svg { max-width: 100%; height: auto; }
+  @page { size: A4; margin: 14mm; }
+}
+)json";
+
+// Renders every chart block with vega-embed. Charts are SVG (sharp in print);
+// the actions menu offers "Save as SVG" and "Save as PNG" and nothing that
+// would need the network. The body's data-charts-done / data-render-ms tell
+// a test (or a curious user) that rendering finished and how long it took.
+const char* kRunner = R"json(
+(function () {
+  'use strict';
+  var t0 = performance.now();
+  var data = JSON.parse(document.getElementById('report-data').textContent);
+  var charts = JSON.parse(document.getElementById('report-charts').textContent);
+  var failures = 0;
+  var jobs = charts.map(function (chart) {
+    var element = document.getElementById(chart.id);
+    var spec = chart.spec;
+    spec.datasets = {};
+    chart.datasets.forEach(function (name) {
+      spec.datasets[name] = JSON.parse(JSON.stringify(data[name]));
+    });
+    spec.config = Object.assign({font: 'system-ui, DejaVu Sans, sans-serif'}, spec.config || {});
+    return vegaEmbed(element, spec, {
+      mode: 'vega-lite',
+      renderer: 'svg',
+      actions: {export: true, source: false, compiled: false, editor: false},
+      downloadFileName: chart.id
+    }).then(function () {
+      element.setAttribute('data-rendered', 'true');
+    }).catch(function (error) {
+      failures += 1;
+      element.setAttribute('data-rendered', 'error');
+      var message = document.createElement('p');
+      message.className = 'chart-error';
+      message.textContent = 'This chart could not be drawn: ' + error;
+      element.appendChild(message);
+      console.error('chart ' + chart.id + ': ' + error);
+    });
+  });
+  Promise.all(jobs).then(function () {
+    document.body.setAttribute('data-render-ms', String(Math.round(performance.now() - t0)));
+    document.body.setAttribute('data-chart-failures', String(failures));
+    document.body.setAttribute('data-charts-done', String(charts.length));
+  });
+})();
+)json";
+
+std::string ScriptText(const EmbeddedFile& file) {
+  std::string text = file.text();
+  // The source-map comment would only make a browser's developer tools look
+  // for a file that is not there.
+  const std::size_t map = text.rfind("//# sourceMappingURL=");
+  if (map != std::string::npos) text.erase(map);
+  if (text.find("</script") != std::string::npos) {
+    throw std::logic_error(std::string(file.name) + " contains </script and cannot be inlined");
+  }
+  return text;
+}
+
+std::string Text(const JsonValue* v) {
+  if (!v) return "";
+  if (v->is_string()) return v->string();
+  if (v->is_number()) return v->number_text();
+  if (v->type() == JsonValue::Type::kBoolean) return v->boolean() ? "true" : "false";
+  return "";
+}
+
+void FactRow(std::string& html, const std::string& name, const std::string& value_html) {
+  if (value_html.empty()) return;
+  html += "<tr><th>" + HtmlEscape(name) + "</th><td>" + value_html + "</td></tr>";
+}
+
+std::string LimitsTable(const JsonValue& manifest) {
+  const JsonValue* spec = manifest.FindPath("resolved_study.spec");
+  if (!spec || !spec->is_object()) return "";
+  struct Limit {
+    const char* key;
+    const char* unit;
+    const char* meaning;
+  };
+  const Limit kLimits[] = {
+      {"position_mm", "mm",
+       "radial limit on the hole position in the hole's plane (position_inplane; also applied to "
+       "position_3d): the hole's true centre must lie within this distance of its design "
+       "position, i.e. a position zone of diameter 2 x the limit"},
+      {"position_normal_mm", "mm",
+       "limit on the error along the hole normal (position_normal: countersink depth), either "
+       "way"},
+      {"normality_deg", "deg", "limit on the angle between the tool axis and the hole normal"},
+      {"rotation_deg", "deg", "limit on the full rotation angle, spin about the axis included"},
+  };
+  std::string html =
+      "<table class=\"limits\"><tr><th>limit</th><th>value</th><th>meaning</th></tr>";
+  for (const Limit& limit : kLimits) {
+    const JsonValue* v = spec->Find(limit.key);
+    if (!v || !v->is_number()) continue;
+    html += "<tr><td><code>spec." + std::string(limit.key) + "</code></td><td>" +
+            HtmlEscape(v->number_text()) + " " + limit.unit + "</td><td>" + limit.meaning +
+            "</td></tr>";
+  }
+  html +=
+      "<tr><td colspan=\"3\" class=\"note\">A drilled hole conforms when its in-plane position, "
+      "its position along the normal and its normality are all within their limits. The "
+      "compensation loop's own tolerances (δp, δr) are separate from these limits.</td></tr>";
+  return html + "</table>";
+}
+
+std::string HeadlineItem(const Headline& h) {
+  std::string li = "<li class=\"headline\"";
+  if (!h.source.empty()) {
+    JsonValue match = JsonValue::MakeArray();
+    for (const auto& [column, value] : h.match) {
+      JsonValue pair = JsonValue::MakeArray();
+      pair.Push(column);
+      pair.Push(value);
+      match.Push(std::move(pair));
+    }
+    li += " data-source=\"" + HtmlEscape(h.source) + "\" data-match=\"" +
+          HtmlEscape(match.Serialize()) + "\" data-column=\"" + HtmlEscape(h.column) +
+          "\" data-value=\"" + HtmlEscape(h.value) + "\" data-decimals=\"" +
+          std::to_string(h.decimals) + "\"";
+  }
+  return li + ">" + h.text_html + "</li>";
+}
+
+}  // namespace
+
+std::string BuildReportHtml(const ReportFiles& files, const std::string& folder) {
+  const ReportContext context(files, folder);
+  const JsonValue& manifest = context.manifest();
+  const std::string type = context.study_type();
+  const SectionBuilder builder = FindSectionBuilder(type);
+  std::vector<ReportSection> sections = builder ? builder(context) : GenericSections(context);
+
+  // Data: every CSV, as rows keyed by its header.
+  JsonValue data = JsonValue::MakeObject();
+  for (const auto& [name, content] : files) {
+    if (name.size() >= 4 && name.compare(name.size() - 4, 4, ".csv") == 0) {
+      data.Set(name, context.Table(name)->ToJson());
+    }
+  }
+
+  const std::string name = Text(manifest.Find("study_name"));
+  std::string html;
+  html.reserve(1 << 20);
+  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  html += "<meta name=\"generator\" content=\"posebudget " +
+          HtmlEscape(Text(manifest.Find("version"))) + "\">\n";
+  html += "<title>posebudget report: " + HtmlEscape(name) + " (" + HtmlEscape(type) +
+          ")</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<header>\n";
+  html += "<h1>" + HtmlEscape(name) + "</h1>\n";
+  const std::string description = Text(manifest.FindPath("resolved_study.study.description"));
+  html += "<p class=\"subtitle\">posebudget " + HtmlEscape(type) + " study" +
+          (description.empty() ? "" : ": " + HtmlEscape(description)) + "</p>\n";
+  html += "<table class=\"facts\">";
+  FactRow(
+      html, "study",
+      HtmlEscape(name) + " (<code>" + HtmlEscape(Text(manifest.Find("study_file"))) + "</code>)");
+  FactRow(html, "type", HtmlEscape(type));
+  FactRow(html, "seed", HtmlEscape(Text(manifest.Find("seed"))));
+  std::string samples = HtmlEscape(Text(manifest.Find("samples")));
+  if (Text(manifest.Find("samples_requested")) != Text(manifest.Find("samples"))) {
+    samples += " simulated (" + HtmlEscape(Text(manifest.Find("samples_requested"))) +
+               " per run requested)";
+  }
+  FactRow(html, "samples", samples);
+  FactRow(html, "git commit",
+          "<code>" + HtmlEscape(Text(manifest.Find("git_commit"))) + "</code> (posebudget " +
+              HtmlEscape(Text(manifest.Find("version"))) + ")");
+  FactRow(html, "study hash",
+          "<code>" + HtmlEscape(Text(manifest.Find("study_sha256"))) +
+              "</code> (SHA-256 of the resolved study)");
+  if (const JsonValue* f = manifest.FindPath("outcome.calibration_failures");
+      f && f->is_number() && f->number() > 0) {
+    FactRow(html, "calibration failures", HtmlEscape(f->number_text()) + " samples");
+  }
+  html += "</table>\n";
+
+  html += "<h2>Answers</h2>\n<ul class=\"headlines\">";
+  for (const Headline& h : context.headlines) html += HeadlineItem(h);
+  if (context.headlines.empty()) html += "<li>No headline figures in this folder.</li>";
+  html += "</ul>\n";
+  html += "<h2>Spec limits</h2>\n" + LimitsTable(manifest) + "\n";
+  if (const JsonValue* w = manifest.Find("warnings"); w && w->is_array() && !w->items().empty()) {
+    html += "<h3>Warnings</h3><ul class=\"warnings\">";
+    for (const JsonValue& warning : w->items())
+      html += "<li>" + HtmlEscape(Text(&warning)) + "</li>";
+    html += "</ul>\n";
+  }
+  html += "</header>\n<main>\n";
+
+  JsonValue charts = JsonValue::MakeArray();
+  int index = 0;
+  for (const ReportSection& section : sections) {
+    html += "<section>\n<h2>" + HtmlEscape(section.title) + "</h2>\n" + section.intro_html + "\n";
+    for (const ChartBlock& chart : section.charts) {
+      const std::string id = "chart-" + std::to_string(++index);
+      html += "<div class=\"chart-block\"><h3>" + HtmlEscape(chart.title) +
+              "</h3><p class=\"how\">" + chart.how_to_read_html + "</p><div class=\"chart\" id=\"" +
+              id + "\"></div></div>\n";
+      JsonValue entry = JsonValue::MakeObject();
+      entry.Set("id", id);
+      JsonValue datasets = JsonValue::MakeArray();
+      for (const std::string& d : chart.datasets) {
+        if (!data.Find(d))
+          throw std::logic_error("chart " + chart.title + " reads " + d + ", absent");
+        datasets.Push(d);
+      }
+      entry.Set("datasets", std::move(datasets));
+      entry.Set("spec", chart.spec);
+      charts.Push(std::move(entry));
+    }
+    html += section.tables_html;
+    html += "</section>\n";
+  }
+  html += "</main>\n";
+  html +=
+      "<script type=\"application/json\" id=\"report-data\">" + data.Serialize() + "</script>\n";
+  html += "<script type=\"application/json\" id=\"report-charts\">" + charts.Serialize() +
+          "</script>\n";
+  for (int i = 0; i < kEmbeddedFileCount; ++i) {
+    html += "<script>/* " + std::string(kEmbeddedFiles[i].name) +
+            " (third_party/vega, BSD-3-Clause) */\n" + ScriptText(kEmbeddedFiles[i]) +
+            "\n</script>\n";
+  }
+  html += "<script>" + std::string(kRunner) + "</script>\n</body>\n</html>\n";
+  return html;
+}
+
+ReportFiles ReadReportFolder(const std::string& directory) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (!fs::is_directory(directory, error)) {
+    throw InputError(directory + ": not a folder");
+  }
+  auto read = [&](const std::string& name) {
+    const std::string path = directory + "/" + name;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot be read");
+    std::ostringstream content;
+    content << in.rdbuf();
+    return content.str();
+  };
+  ReportFiles files;
+  if (!fs::is_regular_file(directory + "/manifest.json", error)) {
+    throw InputError(directory + " is not a posebudget report folder: it has no manifest.json");
+  }
+  files["manifest.json"] = read("manifest.json");
+  JsonValue manifest;
+  try {
+    manifest = ParseJson(files["manifest.json"], directory + "/manifest.json");
+  } catch (const JsonError& e) {
+    throw InputError(e.what());
+  }
+  const JsonValue* reports = manifest.Find("reports");
+  if (!reports || !reports->is_array()) {
+    throw InputError(directory + "/manifest.json: no 'reports' list: not a posebudget manifest");
+  }
+  for (const JsonValue& report : reports->items()) {
+    if (!report.is_string() || report.string().empty() ||
+        report.string().find('/') != std::string::npos || report.string()[0] == '.') {
+      throw InputError(directory +
+                       "/manifest.json: 'reports' holds a name that is not a file "
+                       "in the folder: " +
+                       report.Serialize());
+    }
+    const std::string& name = report.string();
+    if (name == "report.html" || name == "manifest.json") continue;
+    if (!fs::is_regular_file(directory + "/" + name, error)) {
+      throw InputError(directory + "/" + name + ": listed in manifest.json but missing");
+    }
+    files[name] = read(name);
+  }
+  return files;
+}
+
+std::string WriteReportHtml(const std::string& directory) {
+  const ReportFiles files = ReadReportFolder(directory);
+  const std::string html = BuildReportHtml(files, directory);
+  const std::string path = directory + "/report.html";
+  WriteFileAtomically(path, html);
+  return path;
+}
+
+}  // namespace posebudget

@@ -1,0 +1,378 @@
+// The charts of one Monte Carlo run: histograms against the spec limits, the
+// panel map, loop outcomes and calibration frame errors. A monte_carlo study
+// is this section alone; budget and layouts studies show it for their
+// baseline run.
+#include <algorithm>
+#include <cmath>
+
+#include "io/number_format.h"
+#include "report/report_context.h"
+
+namespace posebudget {
+namespace {
+
+const char* MetricMeaning(const std::string& metric) {
+  if (metric == "position_3d") return "tool point to hole centre, 3-D";
+  if (metric == "position_inplane") return "hole position in the hole's plane";
+  if (metric == "position_normal") return "along the hole normal (countersink depth)";
+  if (metric == "normality_angle") return "tool axis against the hole normal";
+  if (metric == "rotation_angle") return "full rotation angle, spin included";
+  if (metric == "holes") return "every spec limit at once";
+  return "";
+}
+
+const char* kHistogramTemplate = R"json({
+  "data": {"name": "histograms.csv"},
+  "transform": [
+    {"filter": {"field": "metric", "equal": @METRIC@}},
+    {"joinaggregate": [{"op": "sum", "field": "count", "as": "n"}], "groupby": ["stage"]},
+    {"calculate": "100 * datum.count / datum.n", "as": "share_pct"},
+    {"calculate": "@HAS_LIMIT@ ? (datum.bin_lo >= @LIMIT@ ? 'beyond the limit' : (datum.bin_hi > @LIMIT@ ? 'bin holds the limit' : 'within the limit')) : 'no limit set'", "as": "against_limit"}
+  ],
+  "facet": {"row": {"field": "stage", "type": "nominal", "sort": ["open_loop", "apparent", "compensated"],
+                     "title": null, "header": {"labelAngle": 0, "labelAlign": "left", "labelFontWeight": "bold"}}},
+  "spec": {
+    "width": 560, "height": 90,
+    "layer": [
+      {"mark": {"type": "rect", "tooltip": true},
+       "encoding": {
+         "x": {"field": "bin_lo", "type": "quantitative", "title": @XTITLE@},
+         "x2": {"field": "bin_hi"},
+         "y": {"field": "share_pct", "type": "quantitative", "title": "% of values"},
+         "y2": {"datum": 0},
+         "color": {"field": "against_limit", "type": "nominal", "title": null,
+                   "scale": {"domain": ["within the limit", "bin holds the limit", "beyond the limit", "no limit set"],
+                             "range": ["#4c78a8", "#f2a93b", "#d62728", "#4c78a8"]}},
+         "tooltip": [{"field": "stage"}, {"field": "bin_lo", "title": "from"}, {"field": "bin_hi", "title": "to"},
+                     {"field": "count"}, {"field": "share_pct", "title": "%", "format": ".3f"}]}}
+      @LIMIT_LAYER@
+    ]
+  },
+  "resolve": {"scale": {"x": "independent", "y": "independent"}}
+})json";
+
+const char* kLimitLayer = R"json(,
+      {"mark": {"type": "rule", "color": "#d62728", "strokeDash": [5, 3], "strokeWidth": 2},
+       "encoding": {"x": {"datum": @LIMIT@}}})json";
+
+ChartBlock HistogramChart(const ReportContext& context, const std::string& metric,
+                          const std::string& unit) {
+  const CsvTable& summary = context.RequireTable("summary.csv");
+  std::optional<double> limit;
+  std::string caption;
+  for (const char* stage : {"open_loop", "apparent", "compensated"}) {
+    const auto row = summary.FindRow({{"metric", metric}, {"stage", stage}});
+    if (!row) continue;
+    if (const auto c = summary.Column("spec_limit")) limit = summary.OptionalNumber(*row, *c);
+    const auto conformance = summary.Column("conformance_pct");
+    if (limit && conformance && summary.OptionalNumber(*row, *conformance)) {
+      caption += std::string(caption.empty() ? "" : "; ") + stage + " " +
+                 WithUncertainty(summary, *row, "conformance_pct", 2, " %") + " within";
+    }
+  }
+  ChartBlock chart;
+  chart.title = metric + " (" + unit + "): " + MetricMeaning(metric);
+  chart.how_to_read_html =
+      "One row per stage: the true error after the first move (open_loop), what the tracker saw "
+      "when the loop stopped (apparent) and the drilled hole (compensated). Bars are the share of "
+      "hole-samples per bin";
+  if (limit) {
+    chart.how_to_read_html +=
+        "; the dashed red line is the spec limit " + HtmlEscape(FormatNumber(*limit) + " " + unit) +
+        ", red bars lie beyond it and an orange bar straddles it. " + caption + " (summary.csv).";
+  } else {
+    chart.how_to_read_html += "; this metric has no spec limit.";
+  }
+  const std::string limit_text = limit ? FormatNumber(*limit) : "0";
+  chart.spec =
+      SpecFromTemplate(kHistogramTemplate, {{"LIMIT_LAYER", limit ? kLimitLayer : ""},
+                                            {"METRIC", JsonQuote(metric)},
+                                            {"HAS_LIMIT", limit ? "true" : "false"},
+                                            {"LIMIT", limit_text},
+                                            {"XTITLE", JsonQuote(metric + " (" + unit + ")")}});
+  chart.datasets = {"histograms.csv"};
+  return chart;
+}
+
+const char* kPanelMapTemplate = R"json({
+  "params": [{"name": "colour_by", "value": @DEFAULT@,
+              "bind": {"input": "select", "options": @OPTIONS@, "name": "Colour by: "}}],
+  "width": @WIDTH@, "height": @HEIGHT@,
+  "layer": [
+    {"data": {"name": @DATASET@},
+     "transform": [@FILTER@ {"calculate": "datum[colour_by]", "as": "value"}],
+     "mark": {"type": "circle", "size": 150, "stroke": "#333", "strokeWidth": 0.6, "opacity": 1},
+     "encoding": {
+       "x": {"field": "x_mm", "type": "quantitative", "title": "x in O (mm)", "scale": {"domain": @XDOMAIN@, "nice": false}},
+       "y": {"field": "y_mm", "type": "quantitative", "title": "y in O (mm)", "scale": {"domain": @YDOMAIN@, "nice": false}},
+       "color": {"field": "value", "type": "quantitative", "title": "selected",
+                 "scale": {"scheme": "turbo", "reverse": {"expr": "indexof(colour_by, 'conformance') >= 0"}}},
+       "tooltip": @TOOLTIP@}},
+    {"data": {"values": @REFS@},
+     "mark": {"type": "point", "shape": "triangle-up", "size": 260, "filled": true, "color": "#000"},
+     "encoding": {"x": {"field": "x_mm", "type": "quantitative"}, "y": {"field": "y_mm", "type": "quantitative"},
+                  "tooltip": [{"field": "id", "title": "reference hole"}, {"field": "x_mm"}, {"field": "y_mm"}]}},
+    {"data": {"values": @REFS@},
+     "mark": {"type": "text", "dy": -16, "fontSize": 11, "fontWeight": "bold"},
+     "encoding": {"x": {"field": "x_mm", "type": "quantitative"}, "y": {"field": "y_mm", "type": "quantitative"},
+                  "text": {"field": "id"}}}
+  ]
+})json";
+
+}  // namespace
+
+ChartBlock PanelMapChart(const ReportContext& context, const std::string& dataset,
+                         const std::string& layout, const JsonValue& reference_holes,
+                         const std::string& title) {
+  const CsvTable& holes = context.RequireTable(dataset);
+  std::vector<std::string> numeric;
+  for (const std::string& column : holes.header()) {
+    if (column.size() > 3 &&
+        (column.rfind("_mm") == column.size() - 3 || column.rfind("_deg") == column.size() - 4 ||
+         column.rfind("_pct") == column.size() - 4)) {
+      numeric.push_back(column);
+    }
+  }
+  holes.CheckNumbers(numeric);
+  const std::size_t x = holes.RequireColumn("x_mm");
+  const std::size_t y = holes.RequireColumn("y_mm");
+  const auto layout_column = holes.Column("layout");
+  Extent extent;
+  for (std::size_t r = 0; r < holes.row_count(); ++r) {
+    if (!layout.empty() && layout_column && holes.Cell(r, *layout_column) != layout) continue;
+    extent.Add(holes.Number(r, x), holes.Number(r, y));
+  }
+  for (const JsonValue& ref : reference_holes.items()) {
+    extent.Add(ref.Find("x_mm")->number(), ref.Find("y_mm")->number());
+  }
+  const double margin =
+      0.06 * std::max(extent.x_max - extent.x_min, extent.y_max - extent.y_min) + 1.0;
+  const double x0 = extent.x_min - margin, x1 = extent.x_max + margin;
+  const double y0 = extent.y_min - margin, y1 = extent.y_max + margin;
+  const auto [width, height] = EqualAspectSize(x1 - x0, y1 - y0, 520, 620);
+
+  // The colour choices: per-hole p95 of each metric, conformance.
+  JsonValue options = JsonValue::MakeArray();
+  std::string default_option;
+  for (const std::string& column : holes.header()) {
+    const bool p95 = column.find("_p95_") != std::string::npos;
+    const bool conformance = column == "conformance_pct";
+    const bool rms = column.find("_rms_") != std::string::npos;
+    if (!(p95 || conformance || rms) || !holes.IsNumericColumn(*holes.Column(column))) continue;
+    options.Push(column);
+    if (default_option.empty() || column == "position_inplane_p95_mm") default_option = column;
+  }
+  if (default_option.empty()) default_option = "x_mm";
+  if (options.items().empty()) options.Push(default_option);
+  JsonValue tooltip = JsonValue::MakeArray();
+  tooltip.Push(SpecFromTemplate(R"json({"field": "hole_id", "title": "hole"})json"));
+  tooltip.Push(
+      SpecFromTemplate(R"json({"field": "value", "title": "selected", "format": ".4~f"})json"));
+  for (const JsonValue& o : options.items()) {
+    JsonValue t = JsonValue::MakeObject();
+    t.Set("field", o);
+    t.Set("type", "quantitative");
+    t.Set("format", ".4~f");
+    tooltip.Push(std::move(t));
+  }
+  auto domain = [](double a, double b) {
+    JsonValue d = JsonValue::MakeArray();
+    d.Push(a);
+    d.Push(b);
+    return d.Serialize();
+  };
+  ChartBlock chart;
+  chart.title = title;
+  chart.how_to_read_html =
+      "Each circle is a drill hole at its design position in the workpiece frame O (x, y in mm), "
+      "coloured by the value chosen below the chart (per-hole p95 of a metric, or conformance; "
+      "the colour scale is reversed for conformance so that red is always bad). Black triangles "
+      "are the reference holes. Hover for the values.";
+  chart.spec = SpecFromTemplate(
+      kPanelMapTemplate,
+      {{"DEFAULT", JsonQuote(default_option)},
+       {"OPTIONS", options.Serialize()},
+       {"WIDTH", std::to_string(width)},
+       {"HEIGHT", std::to_string(height)},
+       {"DATASET", JsonQuote(dataset)},
+       {"FILTER", layout.empty() ? std::string()
+                                 : "{\"filter\": {\"field\": \"layout\", \"equal\": " +
+                                       JsonQuote(layout) + "}},"},
+       {"XDOMAIN", domain(x0, x1)},
+       {"YDOMAIN", domain(y0, y1)},
+       {"TOOLTIP", tooltip.Serialize()},
+       {"REFS", reference_holes.Serialize()}});
+  chart.datasets = {dataset};
+  return chart;
+}
+
+namespace {
+
+const char* kIterationsTemplate = R"json({
+  "data": {"name": "iterations.csv"},
+  "transform": [
+    {"calculate": "datum.outcome === 'converged' ? 'converged after ' + datum.iterations + ' corrections' : datum.outcome === 'not_converged' ? 'not converged after ' + datum.iterations : replace(datum.outcome, '_', ' ')", "as": "label"}
+  ],
+  "width": 520,
+  "encoding": {
+    "y": {"field": "label", "type": "nominal", "sort": null, "title": null},
+    "x": {"field": "pct", "type": "quantitative", "title": "% of hole-samples"}
+  },
+  "layer": [
+    {"mark": {"type": "bar", "tooltip": true},
+     "encoding": {"color": {"field": "outcome", "type": "nominal", "legend": null,
+                            "scale": {"domain": ["converged", "not_converged", "unreachable", "fit_failed", "calibration_failed"],
+                                      "range": ["#4c78a8", "#f2a93b", "#d62728", "#9467bd", "#7f7f7f"]}}}},
+    {"mark": {"type": "text", "align": "left", "dx": 4},
+     "encoding": {"text": {"field": "hole_count", "type": "quantitative"}}}
+  ]
+})json";
+
+const char* kCalibrationTemplate = R"json({
+  "data": {"name": "calibration.csv"},
+  "transform": [{"calculate": "replace(datum.quantity, '_', ' ') + ' (' + datum.unit + ')'", "as": "quantity_unit"}],
+  "facet": {"column": {"field": "quantity_unit", "type": "nominal", "title": null}},
+  "spec": {
+    "width": 250, "height": 110,
+    "encoding": {"y": {"field": "frame", "type": "nominal", "title": null,
+                       "sort": ["tool_frame", "base_frame", "workpiece_frame"]}},
+    "layer": [
+      {"mark": {"type": "bar", "color": "#9ecae1", "tooltip": true},
+       "encoding": {"x": {"field": "p95", "type": "quantitative", "title": "error against the truth"}}},
+      {"mark": {"type": "rule", "color": "#333"},
+       "encoding": {"x": {"field": "p50", "type": "quantitative"}, "x2": {"field": "max"}}},
+      {"mark": {"type": "tick", "color": "#000", "thickness": 3},
+       "encoding": {"x": {"field": "mean", "type": "quantitative"}}}
+    ]
+  },
+  "resolve": {"scale": {"x": "independent"}}
+})json";
+
+}  // namespace
+
+ReportSection RunSection(const ReportContext& context, const std::string& title) {
+  ReportSection section;
+  section.title = title;
+  const CsvTable& summary = context.RequireTable("summary.csv");
+  const std::size_t metric_c = summary.RequireColumn("metric");
+  const std::size_t stage_c = summary.RequireColumn("stage");
+  const std::size_t unit_c = summary.RequireColumn("unit");
+  summary.CheckNumbers({"n", "mean", "std", "p50", "p95", "p99", "p9973", "max", "spec_limit",
+                        "conformance_pct", "conformance_pct_u", "conformance_pct_ci_lo",
+                        "conformance_pct_ci_hi", "p95_u", "p95_ci_lo", "p95_ci_hi"});
+
+  // Headlines: holes within every limit, then each limited metric.
+  if (const auto row = summary.FindRow({{"metric", "holes"}, {"stage", "compensated"}});
+      row && summary.HasColumn("conformance_pct") &&
+      summary.OptionalNumber(*row, summary.RequireColumn("conformance_pct"))) {
+    Headline h;
+    h.text_html = "<b>" + WithUncertainty(summary, *row, "conformance_pct", 2, " %") +
+                  "</b> of holes within every limit";
+    h.source = "summary.csv";
+    h.match = {{"metric", "holes"}, {"stage", "compensated"}};
+    h.column = "conformance_pct";
+    h.value = summary.Cell(*row, summary.RequireColumn("conformance_pct"));
+    context.headlines.push_back(h);
+  } else if (const JsonValue* pct = context.manifest().FindPath("outcome.conformance_pct");
+             pct && pct->is_number()) {
+    Headline h;
+    const JsonValue* conforming = context.manifest().FindPath("outcome.holes_conforming");
+    const JsonValue* attempts = context.manifest().FindPath("outcome.hole_attempts");
+    h.text_html = "<b>" + ValueSpan(pct->number(), 2) + " %</b> of holes within every limit";
+    if (conforming && attempts && conforming->is_number() && attempts->is_number()) {
+      h.text_html +=
+          " (" + conforming->number_text() + " of " + attempts->number_text() + " hole-samples)";
+    }
+    h.source = "manifest.json";
+    h.column = "outcome.conformance_pct";
+    h.value = pct->number_text();
+    context.headlines.push_back(h);
+  }
+  const auto limit_c = summary.Column("spec_limit");
+  const auto conformance_c = summary.Column("conformance_pct");
+  const auto p95_c = summary.Column("p95");
+  for (std::size_t r = 0; r < summary.row_count(); ++r) {
+    if (summary.Cell(r, stage_c) != "compensated" || !limit_c || !conformance_c) continue;
+    const auto limit = summary.OptionalNumber(r, *limit_c);
+    if (!limit || !summary.OptionalNumber(r, *conformance_c)) continue;
+    const std::string& metric = summary.Cell(r, metric_c);
+    if (metric == "holes") continue;
+    const std::string unit = summary.Cell(r, unit_c);
+    Headline h;
+    h.text_html = HtmlEscape(metric) + ": <b>" +
+                  WithUncertainty(summary, r, "conformance_pct", 2, " %") +
+                  "</b> of drilled holes within " + HtmlEscape(FormatNumber(*limit) + " " + unit);
+    if (p95_c && summary.OptionalNumber(r, *p95_c)) {
+      h.text_html += "; p95 " + WithUncertainty(summary, r, "p95", 4, " " + unit);
+    }
+    h.source = "summary.csv";
+    h.match = {{"metric", metric}, {"stage", "compensated"}};
+    h.column = "conformance_pct";
+    h.value = summary.Cell(r, *conformance_c);
+    context.headlines.push_back(h);
+  }
+
+  // Histograms, one per metric in the order of summary.csv.
+  if (context.Table("histograms.csv")) {
+    const CsvTable& histograms = *context.Table("histograms.csv");
+    for (const char* c : {"metric", "stage", "bin_lo", "bin_hi", "count"})
+      histograms.RequireColumn(c);
+    histograms.CheckNumbers({"bin_lo", "bin_hi", "count", "overflow"});
+    std::vector<std::string> seen;
+    for (std::size_t r = 0; r < summary.row_count(); ++r) {
+      const std::string& metric = summary.Cell(r, metric_c);
+      if (std::find(seen.begin(), seen.end(), metric) != seen.end()) continue;
+      if (!histograms.FindRow({{"metric", metric}})) continue;
+      seen.push_back(metric);
+      section.charts.push_back(HistogramChart(context, metric, summary.Cell(r, unit_c)));
+    }
+  } else {
+    section.intro_html +=
+        "<p class=\"note\">This folder has no histograms.csv (written by posebudget since the "
+        "HTML report): the histograms are not shown.</p>";
+  }
+  if (context.Table("holes.csv")) {
+    section.charts.push_back(PanelMapChart(
+        context, "holes.csv", "",
+        ReferenceHoleValues(context.manifest().FindPath("resolved_study.workpiece.reference_holes"),
+                            ""),
+        "Panel map: every drill hole, coloured by its result"));
+  }
+  if (context.Table("iterations.csv")) {
+    const CsvTable& iterations = *context.Table("iterations.csv");
+    for (const char* c : {"outcome", "iterations", "hole_count", "pct"})
+      iterations.RequireColumn(c);
+    iterations.CheckNumbers({"iterations", "hole_count", "pct"});
+    ChartBlock chart;
+    chart.title = "Loop outcomes: corrections per hole";
+    chart.how_to_read_html =
+        "How the closed loop ended for every hole-sample: converged after k corrections, out of "
+        "iterations, unreachable, failed fit, or no calibration. Bar length is the share, the "
+        "number beside it the count.";
+    chart.spec = SpecFromTemplate(kIterationsTemplate);
+    chart.datasets = {"iterations.csv"};
+    section.charts.push_back(std::move(chart));
+  }
+  if (context.Table("calibration.csv")) {
+    const CsvTable& calibration = *context.Table("calibration.csv");
+    for (const char* c : {"frame", "quantity", "unit", "mean", "p50", "p95", "max"}) {
+      calibration.RequireColumn(c);
+    }
+    calibration.CheckNumbers({"n", "mean", "std", "p50", "p95", "p99", "p9973", "max"});
+    ChartBlock chart;
+    chart.title = "Calibration: frame errors against the truth";
+    chart.how_to_read_html =
+        "The estimated tool, base and workpiece frames against the simulated truth, per sample. "
+        "Bar: p95; black tick: mean; thin line: median to maximum.";
+    chart.spec = SpecFromTemplate(kCalibrationTemplate);
+    chart.datasets = {"calibration.csv"};
+    section.charts.push_back(std::move(chart));
+  }
+  return section;
+}
+
+std::vector<ReportSection> MonteCarloSections(const ReportContext& context) {
+  return {RunSection(context, "Monte Carlo run")};
+}
+
+}  // namespace posebudget

@@ -1,0 +1,257 @@
+// sweep: the target conformance and the p95s against the swept parameter,
+// with the target line, the allocated value and its bracket (and CI bands
+// when sweep.csv carries `<column>_ci_lo`/`_ci_hi`); a heat map for
+// two-parameter sweeps.
+#include <algorithm>
+
+#include "io/input_error.h"
+#include "io/number_format.h"
+#include "report/report_context.h"
+
+namespace posebudget {
+namespace {
+
+const char* kConformanceTemplate = R"json({
+  "data": {"name": "sweep.csv"},
+  "width": 560, "height": 300,
+  "layer": [
+    @BRACKET@
+    @BAND@
+    {"mark": {"type": "line", "point": {"filled": true, "size": 60}, "color": "#4c78a8", "tooltip": true},
+     "encoding": {"x": {"field": @PARAM@, "type": "quantitative", "title": @PARAM_TITLE@},
+                  "y": {"field": @CONFORMANCE@, "type": "quantitative", "title": @Y_TITLE@, "scale": {"zero": false}},
+                  "tooltip": [{"field": @PARAM@}, {"field": @CONFORMANCE@, "format": ".3f"}]}},
+    {"mark": {"type": "rule", "color": "#d62728", "strokeDash": [5, 3], "strokeWidth": 2},
+     "encoding": {"y": {"datum": @TARGET@}}},
+    {"mark": {"type": "text", "color": "#d62728", "align": "left", "dy": -6, "x": 4},
+     "encoding": {"y": {"datum": @TARGET@}, "text": {"value": @TARGET_LABEL@}}}
+    @ALLOCATED@
+  ]
+})json";
+
+const char* kBracketLayer = R"json(
+    {"data": {"values": [{"lo": @LO@, "hi": @HI@}]},
+     "mark": {"type": "rect", "color": "#f2a93b", "opacity": 0.35},
+     "encoding": {"x": {"field": "lo", "type": "quantitative"}, "x2": {"field": "hi"}}},)json";
+
+const char* kAllocatedLayer = R"json(,
+    {"data": {"values": [{"value": @LO@}]},
+     "mark": {"type": "rule", "color": "#2ca02c", "strokeWidth": 2},
+     "encoding": {"x": {"field": "value", "type": "quantitative"}}},
+    {"data": {"values": [{"value": @LO@, "label": @ALLOCATED_LABEL@}]},
+     "mark": {"type": "text", "color": "#2ca02c", "align": "right", "dx": -6, "y": 12},
+     "encoding": {"x": {"field": "value", "type": "quantitative"}, "text": {"field": "label"}}})json";
+
+const char* kBandLayer = R"json(
+    {"mark": {"type": "area", "color": "#4c78a8", "opacity": 0.2},
+     "encoding": {"x": {"field": @PARAM@, "type": "quantitative"},
+                  "y": {"field": @LO_COLUMN@, "type": "quantitative"}, "y2": {"field": @HI_COLUMN@}}},)json";
+
+const char* kFoldTemplate = R"json({
+  "data": {"name": "sweep.csv"},
+  "transform": [{"fold": @COLUMNS@, "as": ["column", "value"]}],
+  "width": 560, "height": 260,
+  "layer": [
+    {"mark": {"type": "line", "point": true, "tooltip": true},
+     "encoding": {"x": {"field": @PARAM@, "type": "quantitative", "title": @PARAM_TITLE@},
+                  "y": {"field": "value", "type": "quantitative", "title": @Y_TITLE@},
+                  "color": {"field": "column", "type": "nominal", "title": null}}}
+    @LIMIT@
+  ]
+})json";
+
+const char* kHeatTemplate = R"json({
+  "data": {"name": "sweep.csv"},
+  "transform": [{"calculate": "datum[@CONFORMANCE@] >= @TARGET@ ? 'meets the target' : 'fails'", "as": "verdict"}],
+  "width": {"step": 60}, "height": {"step": 40},
+  "encoding": {"x": {"field": @PARAM@, "type": "ordinal", "title": @PARAM_TITLE@},
+               "y": {"field": @PARAM2@, "type": "ordinal", "title": @PARAM2_TITLE@, "sort": "descending"}},
+  "layer": [
+    {"mark": {"type": "rect", "tooltip": true},
+     "encoding": {"color": {"field": @CONFORMANCE@, "type": "quantitative", "title": @Y_TITLE@, "scale": {"scheme": "redyellowgreen"}},
+                  "stroke": {"field": "verdict", "type": "nominal", "scale": {"domain": ["meets the target", "fails"], "range": ["#000", "transparent"]}, "title": null},
+                  "strokeWidth": {"value": 2}}},
+    {"mark": {"type": "text", "fontSize": 10},
+     "encoding": {"text": {"field": @CONFORMANCE@, "type": "quantitative", "format": ".2f"}}}
+  ]
+})json";
+
+}  // namespace
+
+std::vector<ReportSection> SweepSections(const ReportContext& context) {
+  const CsvTable& sweep = context.RequireTable("sweep.csv");
+  // The parameters: the columns named after the sweep paths, else the
+  // columns before n_drilled.
+  std::vector<std::string> params;
+  std::vector<std::string> paths;
+  if (const JsonValue* p = context.manifest().FindPath("resolved_study.sweep.parameters");
+      p && p->is_array()) {
+    for (const JsonValue& parameter : p->items()) {
+      const JsonValue* path = parameter.Find("path");
+      if (!path || !path->is_string()) continue;
+      std::string column = path->string();
+      std::replace(column.begin(), column.end(), '.', '_');
+      if (sweep.HasColumn(column)) {
+        params.push_back(column);
+        paths.push_back(path->string());
+      }
+    }
+  }
+  if (params.empty()) {
+    for (const std::string& column : sweep.header()) {
+      if (column == "n_drilled") break;
+      params.push_back(column);
+      paths.push_back(column);
+    }
+  }
+  if (params.empty()) throw InputError(sweep.name() + ":1: no parameter column");
+  std::string target_metric = "holes";
+  double target = 99.73;
+  if (const JsonValue* m = context.manifest().FindPath("resolved_study.sweep.target.metric");
+      m && m->is_string()) {
+    target_metric = m->string();
+  }
+  if (const JsonValue* t =
+          context.manifest().FindPath("resolved_study.sweep.target.conformance_pct");
+      t && t->is_number()) {
+    target = t->number();
+  }
+  const std::string conformance = target_metric + "_conformance_pct";
+  sweep.RequireColumn(conformance);
+  sweep.RequireColumn(params[0]);
+  {
+    std::vector<std::string> numeric = sweep.header();  // sweep.csv is numbers only
+    sweep.CheckNumbers(numeric);
+  }
+
+  // The allocation: largest value meeting the target and first failing.
+  std::optional<double> lo, hi;
+  const CsvTable* allocation = context.Table("allocation.csv");
+  if (allocation && allocation->row_count() > 0) {
+    const auto l = allocation->Column("largest_meeting_" + params[0]);
+    const auto f = allocation->Column("first_failing_" + params[0]);
+    if (l) lo = allocation->OptionalNumber(0, *l);
+    if (f) hi = allocation->OptionalNumber(0, *f);
+    if (l && lo) {
+      Headline h;
+      std::string text =
+          HtmlEscape(paths[0]) + " may be up to <b>" + ValueSpan(*lo, 4) + "</b> while " +
+          HtmlEscape(FormatNumber(target)) + " % of " +
+          (target_metric == "holes" ? std::string("holes meet every limit")
+                                    : "holes meet the " + HtmlEscape(target_metric) + " limit");
+      if (hi) text += " (bracket [" + Fixed(*lo, 4) + ", " + Fixed(*hi, 4) + "])";
+      if (const auto status = allocation->Column("status")) {
+        text += "; " + HtmlEscape(allocation->Cell(0, *status));
+      }
+      h.text_html = text;
+      h.source = "allocation.csv";
+      if (const auto t = allocation->Column("target")) {
+        h.match = {{"target", allocation->Cell(0, *t)}};
+      }
+      h.column = "largest_meeting_" + params[0];
+      h.value = allocation->Cell(0, *l);
+      h.decimals = 4;
+      context.headlines.push_back(h);
+    } else if (const auto status = allocation->Column("status")) {
+      Headline h;
+      h.text_html = "Allocation: " + HtmlEscape(allocation->Cell(0, *status));
+      context.headlines.push_back(h);
+    }
+  }
+
+  ReportSection section;
+  section.title = "Sweep: how much tolerance can be allowed";
+  section.intro_html =
+      "<p>Every sweep point runs the study with the parameter's value on the same samples, so "
+      "the curves are free of sampling noise between points. The allocation is bracketed "
+      "between the last point meeting the target and the first failing one, then refined by "
+      "bisection (allocation.csv).</p>";
+  const std::string target_label = "target " + FormatNumber(target) + " %";
+  auto ci_band = [&](const std::string& column) {
+    const auto l = sweep.Column(column + "_ci_lo");
+    const auto h = sweep.Column(column + "_ci_hi");
+    return l && h ? std::string(kBandLayer) : std::string();
+  };
+  if (params.size() == 1) {
+    std::string band = ci_band(conformance);
+    ChartBlock chart;
+    chart.title = "Conformance (" + target_metric + ") against " + paths[0];
+    chart.how_to_read_html =
+        "Blue: the conformance at each sweep point; red dashed: the target. Green: the largest "
+        "value verified to meet the target; orange band: the bracket to the first value verified "
+        "to fail." +
+        std::string(band.empty() ? "" : " Shaded: the conformance's confidence band.");
+    std::vector<std::pair<std::string, std::string>> values = {
+        {"BRACKET", lo && hi ? kBracketLayer : ""},
+        {"BAND", band},
+        {"ALLOCATED", lo ? kAllocatedLayer : ""},
+        {"LO_COLUMN", JsonQuote(conformance + "_ci_lo")},
+        {"HI_COLUMN", JsonQuote(conformance + "_ci_hi")},
+        {"LO", lo ? FormatNumber(*lo) : "0"},
+        {"HI", hi ? FormatNumber(*hi) : "0"},
+        {"ALLOCATED_LABEL", JsonQuote(lo ? "allowed " + Fixed(*lo, 4) : "")},
+        {"PARAM", JsonQuote(params[0])},
+        {"PARAM_TITLE", JsonQuote(paths[0])},
+        {"CONFORMANCE", JsonQuote(conformance)},
+        {"Y_TITLE", JsonQuote(target_metric + " conformance (%)")},
+        {"TARGET", FormatNumber(target)},
+        {"TARGET_LABEL", JsonQuote(target_label)}};
+    chart.spec = SpecFromTemplate(kConformanceTemplate, values);
+    chart.datasets = {"sweep.csv"};
+    section.charts.push_back(std::move(chart));
+
+    // p95 of every metric, by unit, with the spec limit.
+    for (const std::string unit : {"mm", "deg"}) {
+      JsonValue columns = JsonValue::MakeArray();
+      for (const std::string& column : sweep.header()) {
+        const std::string suffix = "_p95_" + unit;
+        if (column.size() > suffix.size() &&
+            column.compare(column.size() - suffix.size(), suffix.size(), suffix) == 0) {
+          columns.Push(column);
+        }
+      }
+      if (columns.items().empty()) continue;
+      const JsonValue* limit = context.manifest().FindPath(
+          unit == "mm" ? "resolved_study.spec.position_mm" : "resolved_study.spec.normality_deg");
+      std::string limit_layer;
+      if (limit && limit->is_number()) {
+        limit_layer =
+            ",{\"mark\": {\"type\": \"rule\", \"color\": \"#d62728\", \"strokeDash\": [5, 3]}, "
+            "\"encoding\": {\"y\": {\"datum\": " +
+            limit->number_text() + "}}}";
+      }
+      ChartBlock p95;
+      p95.title = "Panel p95 (" + unit + ") against " + paths[0];
+      p95.how_to_read_html =
+          "The panel p95 of each metric at each sweep point; the red dashed line is the spec "
+          "limit for this unit (position or normality).";
+      p95.spec = SpecFromTemplate(kFoldTemplate, {{"LIMIT", limit_layer},
+                                                  {"COLUMNS", columns.Serialize()},
+                                                  {"PARAM", JsonQuote(params[0])},
+                                                  {"PARAM_TITLE", JsonQuote(paths[0])},
+                                                  {"Y_TITLE", JsonQuote("p95 (" + unit + ")")}});
+      p95.datasets = {"sweep.csv"};
+      section.charts.push_back(std::move(p95));
+    }
+  } else {
+    sweep.RequireColumn(params[1]);
+    ChartBlock heat;
+    heat.title = "Conformance (" + target_metric + ") over " + paths[0] + " and " + paths[1];
+    heat.how_to_read_html =
+        "Each cell is one sweep point, coloured and labelled by its conformance; cells outlined "
+        "in black meet the target of " +
+        HtmlEscape(FormatNumber(target)) + " %.";
+    heat.spec = SpecFromTemplate(kHeatTemplate, {{"PARAM", JsonQuote(params[0])},
+                                                 {"PARAM_TITLE", JsonQuote(paths[0])},
+                                                 {"PARAM2", JsonQuote(params[1])},
+                                                 {"PARAM2_TITLE", JsonQuote(paths[1])},
+                                                 {"CONFORMANCE", JsonQuote(conformance)},
+                                                 {"Y_TITLE", JsonQuote("conformance (%)")},
+                                                 {"TARGET", FormatNumber(target)}});
+    heat.datasets = {"sweep.csv"};
+    section.charts.push_back(std::move(heat));
+  }
+  return {std::move(section)};
+}
+
+}  // namespace posebudget

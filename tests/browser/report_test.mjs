@@ -1,0 +1,191 @@
+// Opens each example study's report.html in headless Chromium, offline, and
+// checks what a reader would see: no console error, no network request, every
+// chart drawn (a non-empty SVG per chart block, as many blocks as the study's
+// CSVs call for), and the headline numbers equal to the CSV cells they quote.
+// Saves a full-page screenshot per study and reports the page-open time.
+//
+//   node report_test.mjs POSEBUDGET_BINARY SOURCE_DIR OUTPUT_DIR [study ...]
+//
+// POSEBUDGET_BROWSER_SAMPLES overrides the sample count (100);
+// POSEBUDGET_DOCS_DIR=docs also writes the README's screenshots there.
+//
+// Exit status: 0 passed, 1 failed, 77 skipped (no Chromium or no
+// playwright-core: scripts/setup.sh --browser installs both).
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const SKIP = 77;
+const chromiumPath = process.env.POSEBUDGET_CHROMIUM || '/usr/bin/chromium';
+const [binary, sourceDir, outputDir, ...only] = process.argv.slice(2);
+if (!binary || !sourceDir || !outputDir) {
+  console.error('usage: node report_test.mjs POSEBUDGET_BINARY SOURCE_DIR OUTPUT_DIR [study ...]');
+  process.exit(2);
+}
+if (!fs.existsSync(chromiumPath)) {
+  console.log(`SKIP: ${chromiumPath} not found (scripts/setup.sh --browser installs Debian's chromium)`);
+  process.exit(SKIP);
+}
+let chromium;
+try {
+  ({ chromium } = await import('playwright-core'));
+} catch (error) {
+  const here = path.dirname(fileURLToPath(import.meta.url));
+  console.log(`SKIP: playwright-core is not installed in ${here}/node_modules ` +
+              `(scripts/setup.sh --browser runs npm ci there): ${error.message}`);
+  process.exit(SKIP);
+}
+
+// Small runs: the page, not the statistics, is under test. The sanitizer
+// build runs this test too.
+const samples = process.env.POSEBUDGET_BROWSER_SAMPLES || '100';
+const studies = only.length ? only : ['baseline', 'budget', 'layouts', 'sweep'];
+
+function parseCsv(text) {
+  // The reports' CSV: RFC 4180 quoting, one header row.
+  const rows = [];
+  let row = [], field = '', quoted = false;
+  for (let i = 0; i < text.length; i++) {
+    const c = text[i];
+    if (quoted) {
+      if (c === '"' && text[i + 1] === '"') { field += '"'; i++; }
+      else if (c === '"') quoted = false;
+      else field += c;
+    } else if (c === '"') quoted = true;
+    else if (c === ',') { row.push(field); field = ''; }
+    else if (c === '\n') { row.push(field); rows.push(row); row = []; field = ''; }
+    else if (c !== '\r') field += c;
+  }
+  if (field !== '' || row.length) { row.push(field); rows.push(row); }
+  const [header, ...body] = rows;
+  return body.map((cells) => Object.fromEntries(header.map((h, k) => [h, cells[k]])));
+}
+
+function readCsv(dir, name) {
+  return parseCsv(fs.readFileSync(path.join(dir, name), 'utf8'));
+}
+
+function distinct(rows, column) {
+  return [...new Set(rows.map((r) => r[column]))];
+}
+
+// How many charts each study's page must show, from its CSVs.
+function expectedCharts(study, dir) {
+  const has = (name) => fs.existsSync(path.join(dir, name));
+  const run = () => distinct(readCsv(dir, 'histograms.csv'), 'metric').length + 3;  // + map, loop, calibration
+  const manifest = JSON.parse(fs.readFileSync(path.join(dir, 'manifest.json'), 'utf8'));
+  switch (manifest.study_type) {
+    case 'monte_carlo': return run();
+    case 'budget': return 2 * distinct(readCsv(dir, 'budget.csv'), 'metric').length + run();
+    case 'layouts':
+      return 1 + distinct(readCsv(dir, 'layouts.csv'), 'layout').length +
+             (has('leave_one_out.csv') ? 1 : 0) + run();
+    case 'sweep': {
+      const header = Object.keys(readCsv(dir, 'sweep.csv')[0]);
+      const units = ['mm', 'deg'].filter((u) => header.some((h) => h.endsWith('_p95_' + u)));
+      return manifest.resolved_study.sweep.parameters.length === 1 ? 1 + units.length : 1;
+    }
+    default: throw new Error('unknown study type ' + manifest.study_type);
+  }
+}
+
+function lookup(dir, source, match, column) {
+  if (source === 'manifest.json') {
+    const manifest = JSON.parse(fs.readFileSync(path.join(dir, source), 'utf8'));
+    return String(column.split('.').reduce((v, k) => v[k], manifest));
+  }
+  const row = readCsv(dir, source).find((r) => match.every(([k, v]) => r[k] === v));
+  return row ? row[column] : undefined;
+}
+
+const temp = fs.mkdtempSync(path.join(os.tmpdir(), 'posebudget_browser_'));
+fs.mkdirSync(outputDir, { recursive: true });
+const userDataDir = path.join(temp, 'chromium-profile');
+const context = await chromium.launchPersistentContext(userDataDir, {
+  executablePath: chromiumPath,
+  headless: true,
+  viewport: { width: 1200, height: 900 },
+  // No network here: without these Chromium keeps trying to reach its services.
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+const failures = [];
+const summary = [];
+try {
+  for (const study of studies) {
+    const dir = path.join(temp, study);
+    const studyFile = path.join(sourceDir, 'studies', study + '.yaml');
+    execFileSync(binary, ['run', studyFile, '--samples', samples, '--quiet', '--out', dir],
+                 { stdio: ['ignore', 'ignore', 'inherit'] });
+    const problems = [];
+    const page = await context.newPage();
+    const pageUrl = pathToFileURL(path.join(dir, 'report.html')).href;
+    page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
+    page.on('pageerror', (e) => problems.push('page error: ' + e.message));
+    page.on('request', (r) => { if (r.url() !== pageUrl) problems.push('network request: ' + r.url()); });
+    const t0 = Date.now();
+    await page.goto(pageUrl, { waitUntil: 'load' });
+    await page.waitForSelector('body[data-charts-done]', { timeout: 120000 });
+    const openMs = Date.now() - t0;
+    const result = await page.evaluate(() => {
+      const charts = [...document.querySelectorAll('.chart-block .chart')].map((c) => {
+        const svg = c.querySelector('svg');
+        const box = svg ? svg.getBoundingClientRect() : { width: 0, height: 0 };
+        return { id: c.id, rendered: c.getAttribute('data-rendered'),
+                 marks: svg ? svg.querySelectorAll('path, rect, line, circle, text').length : 0,
+                 width: box.width, height: box.height };
+      });
+      const headlines = [...document.querySelectorAll('li.headline[data-source]')].map((h) => ({
+        source: h.dataset.source, match: JSON.parse(h.dataset.match), column: h.dataset.column,
+        value: h.dataset.value, decimals: Number(h.dataset.decimals),
+        shown: h.querySelector('.value') ? h.querySelector('.value').textContent : null }));
+      return { charts, headlines, renderMs: Number(document.body.dataset.renderMs),
+               exportMenus: document.querySelectorAll('.vega-embed details').length };
+    });
+    const expected = expectedCharts(study, dir);
+    if (result.charts.length !== expected) {
+      problems.push(`${result.charts.length} chart blocks, expected ${expected}`);
+    }
+    for (const c of result.charts) {
+      if (c.rendered !== 'true' || c.marks < 5 || c.width < 50 || c.height < 30) {
+        problems.push(`chart ${c.id} not drawn: ${JSON.stringify(c)}`);
+      }
+    }
+    if (result.exportMenus !== result.charts.length) {
+      problems.push(`${result.exportMenus} export menus for ${result.charts.length} charts`);
+    }
+    if (result.headlines.length === 0) problems.push('no headline');
+    for (const h of result.headlines) {
+      const cell = lookup(dir, h.source, h.match, h.column);
+      if (cell !== h.value) {
+        problems.push(`headline ${h.source} ${JSON.stringify(h.match)} ${h.column}: page says ` +
+                      `${h.value}, the file ${cell}`);
+      }
+      // The shown number is the cell at the shown precision.
+      const shown = Number(h.shown);
+      if (!(Math.abs(shown - Number(cell)) <= 0.5 * 10 ** -h.decimals * (1 + 1e-9))) {
+        problems.push(`headline ${h.column}: shows ${h.shown} for ${cell}`);
+      }
+    }
+    await page.screenshot({ path: path.join(outputDir, `report_${study}.png`), fullPage: true });
+    if (process.env.POSEBUDGET_DOCS_DIR) {
+      // The README's pictures: the head of the page and the first charts.
+      await page.screenshot({ path: path.join(process.env.POSEBUDGET_DOCS_DIR, `report_${study}.png`),
+                              clip: { x: 0, y: 0, width: 1200, height: 1700 } });
+    }
+    await page.close();
+    summary.push(`${study}: ${result.charts.length} charts, ${result.headlines.length} headlines, ` +
+                 `page open ${openMs} ms (charts rendered in ${result.renderMs} ms)`);
+    if (problems.length) failures.push(...problems.map((p) => `${study}: ${p}`));
+  }
+} finally {
+  await context.close();
+  fs.rmSync(temp, { recursive: true, force: true });
+}
+for (const line of summary) console.log(line);
+for (const line of failures) console.log('FAIL ' + line);
+console.log(`${studies.length - new Set(failures.map((f) => f.split(':')[0])).size} passed, ` +
+            `${new Set(failures.map((f) => f.split(':')[0])).size} failed`);
+process.exit(failures.length ? 1 : 0);

@@ -1,0 +1,294 @@
+// The HTML report: the JSON reader it rests on, CSVs read by header, the
+// data embedded in the page against the CSVs value for value, and
+// `posebudget report` on good and bad folders.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+
+#include "io/csv.h"
+#include "io/input_error.h"
+#include "io/json_value.h"
+#include "io/number_format.h"
+#include "report/csv_table.h"
+#include "report/report_page.h"
+#include "support/run_command.h"
+
+namespace posebudget {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadWholeFile;
+using testing::RunPosebudget;
+using testing::WriteWholeFile;
+
+const std::string kStudies = std::string(POSEBUDGET_SOURCE_DIR) + "/studies/";
+
+TEST(JsonValueTest, ParsesAndSerialisesExactly) {
+  const std::string text =
+      R"({"a": [1, -0.5, 2.5e-7, true, false, null], "b": {"c": "x\"\\\/\n\u00e9\ud83d\ude00"}})";
+  const JsonValue v = ParseJson(text, "t.json");
+  ASSERT_TRUE(v.is_object());
+  EXPECT_EQ(v.Find("a")->items()[2].number_text(), "2.5e-7");  // the text, not a re-print
+  EXPECT_DOUBLE_EQ(v.Find("a")->items()[1].number(), -0.5);
+  EXPECT_EQ(v.FindPath("b.c")->string(), "x\"\\/\n\xc3\xa9\xf0\x9f\x98\x80");
+  EXPECT_EQ(
+      v.Serialize(),
+      "{\"a\":[1,-0.5,2.5e-7,true,false,null],\"b\":{\"c\":\"x\\\"\\\\/\\n\xc3\xa9\xf0\x9f\x98"
+      "\x80\"}}");
+  EXPECT_EQ(ParseJson(v.Serialize(), "again").Serialize(), v.Serialize());
+  EXPECT_EQ(v.FindPath("b.missing"), nullptr);
+}
+
+TEST(JsonValueTest, EscapesWhatWouldCloseAScriptElement) {
+  EXPECT_EQ(JsonQuote("</script><!--&"), "\"\\u003c/script\\u003e\\u003c!--\\u0026\"");
+  EXPECT_EQ(ParseJson(JsonQuote("</script>"), "q").string(), "</script>");
+}
+
+TEST(JsonValueTest, RejectsMalformedTextWithLineAndColumn) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{\"a\": 1,\n \"b\": ", "t.json:2:7: unexpected end"},
+      {"{\"a\": 1, \"a\": 2}", "t.json:1:10: duplicate key 'a'"},
+      {"[1, 2,]", "t.json:1:7: unexpected character ']'"},
+      {"{\"a\": 01}", "t.json:1:8: expected ',' or '}'"},
+      {"[1] x", "t.json:1:5: unexpected text after the JSON value"},
+      {"\"tab\there\"", "t.json:1:5: control character"},
+      {"[1e999]", "t.json:1:2: number out of range"},
+      {"[\"\\ud800\"]", "t.json:1:9: lone high surrogate"},
+  };
+  for (const auto& [text, message] : cases) {
+    try {
+      ParseJson(text, "t.json");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const JsonError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos)
+          << text << " -> " << e.what();
+    }
+  }
+}
+
+TEST(CsvTableTest, ReadsByHeaderAndNamesTheLineOfABadRow) {
+  const CsvTable table("f.csv", "a,b,c\n1,x,\n2.5e-3,\"y,z\",7\n");
+  EXPECT_EQ(table.RequireColumn("c"), 2u);
+  EXPECT_FALSE(table.Column("d"));
+  EXPECT_TRUE(table.IsNumericColumn(0));
+  EXPECT_FALSE(table.IsNumericColumn(1));
+  EXPECT_EQ(table.ToJson().Serialize(),
+            R"([{"a":1,"b":"x","c":null},{"a":2.5e-3,"b":"y,z","c":7}])");
+  EXPECT_EQ(table.FindRow({{"b", "y,z"}}), std::optional<std::size_t>(1));
+  auto message = [](const std::string& text) {
+    try {
+      CsvTable("f.csv", text);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message("a,b\n1,2\n3\n"),
+            "f.csv:3: 1 fields, the header has 2 (truncated or edited by hand?)");
+  EXPECT_EQ(message("a,b\n1,2\n3,4"),
+            "f.csv:3: the file does not end with a line break (truncated?)");
+  EXPECT_EQ(message(""), "f.csv: empty file, no header row");
+  EXPECT_EQ(message("a,b\n\"1,2\n"), "f.csv:2: unterminated quoted field");
+  EXPECT_THROW(CsvTable("f.csv", "a\nx\n").Number(0, 0), InputError);
+  EXPECT_FALSE(IsJsonNumber("nan"));
+  EXPECT_FALSE(IsJsonNumber("1."));
+  EXPECT_FALSE(IsJsonNumber("+1"));
+  EXPECT_TRUE(IsJsonNumber("-0.25E+2"));
+}
+
+class ReportCommandTest : public ::testing::Test {
+ protected:
+  // One small baseline run; each test works on its own copy.
+  void Run(const std::string& study, const fs::path& out, const std::string& extra = "") {
+    const auto result =
+        RunPosebudget("run " + kStudies + study + ".yaml --samples 12 --quiet --out " +
+                      out.string() + " " + extra);
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  testing::TempDirectory temp_{"posebudget_report"};
+  const fs::path directory_ = temp_.path();
+};
+
+// The data block of the page: {"file.csv": [rows...]}.
+JsonValue EmbeddedData(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"report-data\">";
+  const std::size_t start = html.find(open);
+  EXPECT_NE(start, std::string::npos);
+  const std::size_t end = html.find("</script>", start);
+  return ParseJson(html.substr(start + open.size(), end - start - open.size()), "report-data");
+}
+
+void ExpectDataEqualsCsvs(const fs::path& folder) {
+  const JsonValue data = EmbeddedData(ReadWholeFile(folder / "report.html"));
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().extension() != ".csv") continue;
+    ++files;
+    const std::string name = entry.path().filename().string();
+    const std::vector<CsvRow> rows = ReadCsvFile(entry.path().string());
+    const JsonValue* table = data.Find(name);
+    ASSERT_NE(table, nullptr) << name;
+    ASSERT_EQ(table->items().size() + 1, rows.size()) << name;
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      const JsonValue& row = table->items()[r - 1];
+      ASSERT_EQ(row.keys(), rows[0].fields) << name;
+      for (std::size_t c = 0; c < rows[0].fields.size(); ++c) {
+        const std::string& cell = rows[r].fields[c];
+        const JsonValue& value = row.items()[c];
+        const std::string where =
+            name + ":" + std::to_string(rows[r].line) + " " + rows[0].fields[c];
+        if (value.is_number()) {
+          EXPECT_EQ(value.number_text(), cell) << where;  // byte for byte
+          double parsed = 0;
+          ASSERT_TRUE(ParseNumber(cell, &parsed)) << where;
+          EXPECT_EQ(value.number(), parsed) << where;
+        } else if (value.is_null()) {
+          EXPECT_EQ(cell, "") << where;
+        } else {
+          EXPECT_EQ(value.string(), cell) << where;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(static_cast<std::size_t>(files), data.keys().size());
+}
+
+TEST_F(ReportCommandTest, EmbeddedDataEqualsEveryCsvValueForValue) {
+  for (const std::string study : {"baseline", "budget"}) {
+    const fs::path out = directory_ / study;
+    Run(study, out);
+    SCOPED_TRACE(study);
+    ExpectDataEqualsCsvs(out);
+  }
+}
+
+TEST_F(ReportCommandTest, RunAndReportWriteTheSamePageAndItIsSelfContained) {
+  const fs::path out = directory_ / "baseline";
+  Run("baseline", out);
+  const std::string from_run = ReadWholeFile(out / "report.html");
+  const std::string manifest = ReadWholeFile(out / "manifest.json");
+  EXPECT_NE(manifest.find("\"report.html\""), std::string::npos);
+  fs::remove(out / "report.html");
+  const auto result = RunPosebudget("report " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.out, (out / "report.html").string() + "\n");
+  EXPECT_EQ(ReadWholeFile(out / "report.html"), from_run);
+  // Self-contained: no reference to anything outside the page.
+  for (const char* external :
+       {"src=\"http", "href=\"http", "<link", "src=\"//", "@import", "sourceMappingURL"}) {
+    EXPECT_EQ(from_run.find(external), std::string::npos) << external;
+  }
+  EXPECT_NE(from_run.find("vega-lite.min.js (third_party/vega"), std::string::npos);
+  EXPECT_NE(from_run.find("break-inside: avoid"), std::string::npos);  // print stylesheet
+}
+
+TEST_F(ReportCommandTest, PageIsIdenticalForAnyThreadCount) {
+  Run("baseline", directory_ / "one", "--threads 1");
+  Run("baseline", directory_ / "two", "--threads 2");
+  EXPECT_EQ(ReadWholeFile(directory_ / "one" / "report.html"),
+            ReadWholeFile(directory_ / "two" / "report.html"));
+}
+
+TEST_F(ReportCommandTest, NoHtmlSkipsThePage) {
+  const fs::path out = directory_ / "baseline";
+  Run("baseline", out, "--no-html");
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::exists(out / "histograms.csv"));
+  EXPECT_EQ(ReadWholeFile(out / "manifest.json").find("report.html"), std::string::npos);
+}
+
+TEST_F(ReportCommandTest, BadFoldersExitTwoNamingFileAndLineAndWriteNothing) {
+  const fs::path out = directory_ / "baseline";
+  Run("baseline", out, "--no-html");
+  struct Case {
+    std::string file;
+    std::function<std::string(const std::string&)> edit;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"holes.csv", [](const std::string& s) { return s.substr(0, s.find('\n', 400) - 50); },
+       "holes.csv:"},
+      {"summary.csv",
+       [](const std::string& s) {
+         std::string t = s;
+         const std::size_t line3 = t.find('\n', t.find('\n') + 1) + 1;  // row 2, line 3
+         const std::size_t field =
+             t.find(',', t.find(',', t.find(',', t.find(',', line3) + 1) + 1) + 1) + 1;
+         t.replace(field, t.find(',', field) - field, "0.1x");
+         return t;
+       },
+       "summary.csv:3: column 'mean': '0.1x' is not a number"},
+      {"manifest.json", [](const std::string& s) { return s.substr(0, s.size() / 2); },
+       "manifest.json:"},
+      {"manifest.json",
+       [](const std::string& s) {
+         std::string t = s;
+         t.replace(t.find("\"histograms.csv\""), 16, "\"../outside.csv\"");
+         return t;
+       },
+       "not a file in the folder"},
+  };
+  for (const Case& c : cases) {
+    const fs::path copy = directory_ / ("copy_" + c.file);
+    fs::remove_all(copy);
+    fs::copy(out, copy);
+    WriteWholeFile(copy / c.file, c.edit(ReadWholeFile(out / c.file)));
+    const auto result = RunPosebudget("report " + copy.string());
+    EXPECT_EQ(result.exit_code, 2) << c.file << ": " << result.err;
+    EXPECT_NE(result.err.find(c.message), std::string::npos) << result.err;
+    EXPECT_FALSE(fs::exists(copy / "report.html")) << c.file;
+    for (const auto& entry : fs::directory_iterator(copy)) {
+      EXPECT_NE(entry.path().filename().string()[0], '.') << "left a temporary";
+    }
+  }
+  // Not a report folder at all; a missing listed file.
+  fs::create_directories(directory_ / "empty");
+  auto result = RunPosebudget("report " + (directory_ / "empty").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("is not a posebudget report folder: it has no manifest.json"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(directory_ / "empty" / "report.html"));
+  fs::remove(out / "iterations.csv");
+  result = RunPosebudget("report " + out.string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("iterations.csv: listed in manifest.json but missing"),
+            std::string::npos)
+      << result.err;
+  result = RunPosebudget("report " + (directory_ / "nowhere").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("not a folder"), std::string::npos) << result.err;
+}
+
+TEST(ReportPageTest, UnknownStudyTypeFallsBackToTablesOfEveryCsv) {
+  ReportFiles files;
+  files["manifest.json"] =
+      R"({"study_name": "future", "study_type": "scenarios", "reports": ["scenarios.csv"]})";
+  files["scenarios.csv"] = "scenario,p95_mm\nhot <shop>,0.25\n";
+  const std::string html = BuildReportHtml(files, "f");
+  EXPECT_NE(html.find("no charts for study type 'scenarios'"), std::string::npos);
+  EXPECT_NE(html.find("<td>hot &lt;shop&gt;</td><td>0.25</td>"), std::string::npos);
+  files["manifest.json"] = R"({"study_name": "x"})";
+  EXPECT_THROW(BuildReportHtml(files, "f"), InputError);
+}
+
+TEST(ReportPageTest, HeadlineCarriesUncertaintyWhenTheSummaryHasIt) {
+  ReportFiles files;
+  files["manifest.json"] = R"({"study_name": "u", "study_type": "monte_carlo",
+      "resolved_study": {"spec": {"position_mm": 0.2}}})";
+  files["summary.csv"] =
+      "metric,stage,unit,n,p95,spec_limit,conformance_pct,conformance_pct_u,conformance_pct_ci_lo,"
+      "conformance_pct_ci_hi\n"
+      "holes,compensated,,100,,,97.95,0.1,97.7,98.15\n"
+      "position_inplane,compensated,mm,100,0.17,0.2,98.5,,,\n";
+  const std::string html = BuildReportHtml(files, "f");
+  EXPECT_NE(html.find("<span class=\"value\">97.95</span> % ± 0.10 % [97.70, 98.15] %</b> of "
+                      "holes within every limit"),
+            std::string::npos)
+      << html.substr(html.find("<ul class=\"headlines\">"), 1200);
+  EXPECT_NE(html.find("data-value=\"98.5\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace posebudget
