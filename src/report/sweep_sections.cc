@@ -18,12 +18,14 @@ const char* kConformanceTemplate = R"json({
     @BRACKET@
     @BAND@
     {"mark": {"type": "line", "point": {"filled": true, "size": 60}, "color": "#4c78a8", "tooltip": true},
-     "encoding": {"x": {"field": @PARAM@, "type": "quantitative", "title": @PARAM_TITLE@},
+     "encoding": {"x": {"field": @PARAM@, "type": "quantitative", "title": @PARAM_TITLE@, "scale": {"zero": false}},
                   "y": {"field": @CONFORMANCE@, "type": "quantitative", "title": @Y_TITLE@, "scale": {"zero": false}},
                   "tooltip": [{"field": @PARAM@}, {"field": @CONFORMANCE@, "format": ".3f"}]}},
-    {"mark": {"type": "rule", "color": "#d62728", "strokeDash": [5, 3], "strokeWidth": 2},
+    {"data": {"values": [{}]},
+     "mark": {"type": "rule", "color": "#d62728", "strokeDash": [5, 3], "strokeWidth": 2},
      "encoding": {"y": {"datum": @TARGET@}}},
-    {"mark": {"type": "text", "color": "#d62728", "align": "left", "dy": -6, "x": 4},
+    {"data": {"values": [{}]},
+     "mark": {"type": "text", "color": "#d62728", "align": "left", "dy": -6, "x": 4},
      "encoding": {"y": {"datum": @TARGET@}, "text": {"value": @TARGET_LABEL@}}}
     @ALLOCATED@
   ]
@@ -216,7 +218,8 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
       std::string limit_layer;
       if (limit && limit->is_number()) {
         limit_layer =
-            ",{\"mark\": {\"type\": \"rule\", \"color\": \"#d62728\", \"strokeDash\": [5, 3]}, "
+            ",{\"data\": {\"values\": [{}]}, \"mark\": {\"type\": \"rule\", \"color\": "
+            "\"#d62728\", \"strokeDash\": [5, 3]}, "
             "\"encoding\": {\"y\": {\"datum\": " +
             limit->number_text() + "}}}";
       }

@@ -171,9 +171,11 @@ try {
     }
     await page.screenshot({ path: path.join(outputDir, `report_${study}.png`), fullPage: true });
     if (process.env.POSEBUDGET_DOCS_DIR) {
-      // The README's pictures: the head of the page and the first charts.
+      // The README's pictures: the answers and the first charts.
+      const top = await page.evaluate(() =>
+        document.querySelector('.headlines').getBoundingClientRect().top + window.scrollY - 50);
       await page.screenshot({ path: path.join(process.env.POSEBUDGET_DOCS_DIR, `report_${study}.png`),
-                              clip: { x: 0, y: 0, width: 1200, height: 1700 } });
+                              fullPage: true, clip: { x: 0, y: top, width: 1200, height: 1500 } });
     }
     await page.close();
     summary.push(`${study}: ${result.charts.length} charts, ${result.headlines.length} headlines, ` +
