@@ -24,6 +24,7 @@ struct RunArguments {
   std::string out;
   bool quiet = false;
   bool progress = false;
+  bool no_html = false;
 };
 
 void PrintWarnings(const Study& study) {
@@ -63,6 +64,8 @@ CommandAction AddRunCommand(CLI::App& app) {
       ->add_flag("--progress", args->progress,
                  "A start line, then a progress line every second, even without a terminal")
       ->excludes(quiet);
+  command->add_flag("--no-html", args->no_html,
+                    "Do not write report.html (the HTML report) beside the CSVs");
   return [command, args]() -> int {
     if (!command->parsed()) return -1;
     const Study study = LoadStudy(args->study_file, StudyOverrides{args->samples, args->seed});
@@ -73,6 +76,7 @@ CommandAction AddRunCommand(CLI::App& app) {
     StudyRunOptions options;
     options.output_directory = args->out;
     options.threads = args->threads;
+    options.write_html = !args->no_html;
     options.interrupt = &InterruptRequested();
     if (progress.active()) {
       options.progress = [&progress](std::int64_t done, std::int64_t total) {

@@ -204,6 +204,11 @@ AtomicDirectory::~AtomicDirectory() = default;
 
 std::ostream& AtomicDirectory::Open(const std::string& name) { return contents_[name]; }
 
+std::string AtomicDirectory::Content(const std::string& name) const {
+  const auto it = contents_.find(name);
+  return it == contents_.end() ? std::string() : it->second.str();
+}
+
 void AtomicDirectory::Commit() {
   const std::string what = ReportFolder(folder_);
   const FolderPaths paths = Resolve(folder_, what);

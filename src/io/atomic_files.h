@@ -28,6 +28,8 @@ class AtomicDirectory {
 
   // The stream that collects the content of file `name` (no '/').
   std::ostream& Open(const std::string& name);
+  // What has been written to file `name` so far ("" if never opened).
+  std::string Content(const std::string& name) const;
 
   // Writes the set and swaps it in. On failure (EnvironmentError with the
   // system's reason: read-only file system, no space left, ...) the

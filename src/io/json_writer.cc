@@ -62,7 +62,8 @@ bool IsJsonNumber(const std::string& text) {
     if (!digit(i)) return false;
     while (digit(i)) ++i;
   }
-  return i == n;
+  // Finite as a double too: 1e999 is JSON syntax but no number we can use.
+  return i == n && std::isfinite(std::strtod(text.c_str(), nullptr));
 }
 
 std::string JsonWriter::Quote(const std::string& text) {

@@ -266,7 +266,7 @@ StudyOutcome RunBudgetStudy(const Study& study, const StudyRunOptions& options) 
   outcome.samples_done = progress.done();
   outcome.samples_total = progress.total();
 
-  ReportWriter writer(study, options.output_directory);
+  ReportWriter writer(study, options.output_directory, options.write_html);
   WriteBudgetCsv(study, analysis, writer.Open("budget.csv"));
   writer.WriteRunReports(analysis.all_on.statistics);
   writer.Commit(progress.Total(), &analysis.all_on.statistics);

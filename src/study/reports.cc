@@ -10,6 +10,8 @@
 #include "io/json_writer.h"
 #include "io/number_format.h"
 #include "io/sha256.h"
+#include "report/report_page.h"
+#include "study/histogram_report.h"
 #include "version.h"
 
 namespace posebudget {
@@ -331,10 +333,11 @@ void CheckReportFolder(const Study& study, const std::string& directory) {
   ProbeDirectoryReplacement(folder);
 }
 
-ReportWriter::ReportWriter(const Study& study, const std::string& directory)
+ReportWriter::ReportWriter(const Study& study, const std::string& directory, bool write_html)
     : study_(study),
       directory_(directory.empty() ? DefaultReportDirectory(study) : directory),
-      files_(directory_) {}
+      files_(directory_),
+      write_html_(write_html) {}
 
 std::ostream& ReportWriter::Open(const std::string& name) {
   names_.push_back(name);
@@ -346,14 +349,25 @@ void ReportWriter::WriteRunReports(const RunStatistics& statistics) {
   WriteHolesCsv(study_, statistics, Open("holes.csv"));
   WriteIterationsCsv(statistics, Open("iterations.csv"));
   WriteCalibrationCsv(statistics, Open("calibration.csv"));
+  WriteHistogramsCsv(statistics, Open("histograms.csv"));  // study/histogram_report.h
 }
 
 void ReportWriter::Commit(const RunSummary& run, const RunStatistics* statistics) {
+  if (write_html_) names_.push_back("report.html");
   names_.push_back("manifest.json");
   if (statistics) {
     for (const std::string& w : OutOfRangeWarnings(*statistics)) warnings_.push_back(w);
   }
   files_.Open("manifest.json") << ManifestJson(study_, run, names_, statistics, warnings_);
+  // The HTML report hook: the page is built from the staged contents, so it
+  // shows exactly the files committed with it.
+  if (write_html_) {
+    ReportFiles staged;
+    for (const std::string& name : names_) {
+      if (name != "report.html") staged[name] = files_.Content(name);
+    }
+    files_.Open("report.html") << BuildReportHtml(staged, directory_);
+  }
   CheckOwnership(directory_);  // again: the folder may have changed during the run
   files_.Commit();
 }

@@ -70,11 +70,14 @@ void CheckReportFolder(const Study& study, const std::string& directory);
 class ReportWriter {
  public:
   // `directory` empty: reports/<study name>/. Touches nothing on disk.
-  ReportWriter(const Study& study, const std::string& directory);
+  // `write_html`: Commit() also writes report.html (report/report_page.h),
+  // built from the staged files, as part of the same set.
+  ReportWriter(const Study& study, const std::string& directory, bool write_html = true);
   std::ostream& Open(const std::string& name);
-  // summary.csv, holes.csv, iterations.csv and calibration.csv.
+  // summary.csv, holes.csv, iterations.csv, calibration.csv and histograms.csv.
   void WriteRunReports(const RunStatistics& statistics);
-  // Writes manifest.json (listing every file, itself included) and commits.
+  // Writes manifest.json (listing every file, itself included), then
+  // report.html unless disabled, and commits.
   void Commit(const RunSummary& run, const RunStatistics* statistics);
 
   const std::string& directory() const { return directory_; }
@@ -92,6 +95,7 @@ class ReportWriter {
   std::vector<std::string> names_;
   std::vector<std::string> warnings_;
   AtomicDirectory files_;
+  bool write_html_ = true;  // the HTML report hook
 };
 
 }  // namespace posebudget

@@ -147,7 +147,7 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
   outcome.samples_done = progress.done();
   outcome.samples_total = progress.total();
 
-  ReportWriter writer(study, options.output_directory);
+  ReportWriter writer(study, options.output_directory, options.write_html);
   {
     CsvWriter csv(writer.Open("sweep.csv"));
     std::vector<std::string> header;
