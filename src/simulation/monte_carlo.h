@@ -56,6 +56,44 @@ RunSummary RunSamples(const SimulationInputs& inputs, std::int64_t count,
                       const std::function<std::unique_ptr<SampleSink>(int)>& make_sink,
                       std::vector<std::unique_ptr<SampleSink>>* sinks, const RunControl& control);
 
+// Blocks of consecutive samples: the engine runs a block in parallel, then
+// (in the calling thread) merges the threads' statistics into the block's and
+// records the block as one batch of the run's batch record. Block
+// membership depends only on the sample index, so the record is the same
+// for any thread count; memory is one block's statistics per thread.
+//
+// A schedule returns the end of the block that starts at `begin` (> begin),
+// or `begin` itself to stop.
+using BlockSchedule = std::function<std::int64_t(std::int64_t begin)>;
+// The blocks of a run of fixed size: min(kFixedBatches, samples) blocks,
+// block k = [floor(k N / B), floor((k + 1) N / B)), sizes differing by at
+// most one sample.
+constexpr int kFixedBatches = 32;
+BlockSchedule FixedBlocks(std::int64_t samples);
+
+// A sink that accumulates RunStatistics (derive to collect more).
+class StatisticsSink : public SampleSink {
+ public:
+  StatisticsSink(int holes, const SpecLimits& spec, const HistogramResolution& resolution,
+                 int max_corrections)
+      : statistics(holes, spec, resolution, max_corrections) {}
+  void Consume(std::int64_t index, const SampleResult& result) override {
+    statistics.Add(index, result);
+  }
+  RunStatistics statistics;
+};
+
+// Runs the blocks of `schedule` with one StatisticsSink per thread
+// (make_sink(t)); after each complete block the sinks' statistics are
+// merged in thread order into `total` by AddBlock, the sinks cleared, and
+// `after_block(end)` called (e.g. to decide the next block). An interrupted
+// block is not added.
+RunSummary RunStatisticsInBlocks(
+    const SimulationInputs& inputs, const BlockSchedule& schedule,
+    const std::function<SampleAddress(std::int64_t)>& address_of,
+    const std::function<std::unique_ptr<StatisticsSink>(int)>& make_sink, const RunControl& control,
+    RunStatistics* total, const std::function<void(std::int64_t end)>& after_block = nullptr);
+
 // The plain study: `samples` samples at seed `seed`, statistics merged.
 struct MonteCarloResult {
   RunSummary summary;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "geometry/pose_math.h"
@@ -74,6 +75,7 @@ HoleCounts& HoleCounts::operator+=(const HoleCounts& o) {
   fit_failed += o.fit_failed;
   conforming += o.conforming;
   corrections += o.corrections;
+  corrections_squares += o.corrections_squares;
   return *this;
 }
 
@@ -136,6 +138,7 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
     }
     ++counts.drilled;
     counts.corrections += hole.corrections;
+    counts.corrections_squares += std::int64_t{hole.corrections} * hole.corrections;
     if (hole.state == HoleState::kMaxIterations) {
       ++counts.not_converged;
     } else {
@@ -181,6 +184,44 @@ HoleCounts RunStatistics::PanelCounts() const {
   HoleCounts total;
   for (const HoleCounts& c : counts_) total += c;
   return total;
+}
+
+void RunStatistics::AddBlock(const RunStatistics& block) {
+  Merge(block);
+  batches_.Record(block);
+}
+
+void RunStatistics::Clear() {
+  *this = RunStatistics(hole_count(), spec_, resolution_, max_corrections());
+}
+
+void PanelBatches::Record(const RunStatistics& block) {
+  ++blocks;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int s = 0; s < kStageCount; ++s) {
+    for (int m = 0; m < kMetricCount; ++m) {
+      const MetricStatistics& stat = block.Panel(static_cast<Stage>(s), static_cast<Metric>(m));
+      Figures& f = panel[static_cast<std::size_t>(s)][static_cast<std::size_t>(m)];
+      const double n = static_cast<double>(stat.count());
+      f.mean.Add(stat.count() > 0 ? stat.moments().Mean() : nan);
+      for (std::size_t q = 0; q < kPanelQuantiles.size(); ++q) {
+        const double p = kPanelQuantiles[q];
+        const bool enough = std::min(p, 1.0 - p) * n >= kMinTailValuesPerBatch;
+        f.quantiles[q].Add(enough ? stat.Quantile(p) : nan);
+      }
+      if (stat.spec_limit()) {
+        const std::optional<double> pct = stat.ConformancePct();
+        f.conformance_pct.Add(pct ? *pct : nan);
+      }
+    }
+  }
+  const HoleCounts counts = block.PanelCounts();
+  holes_conformance_pct.Add(counts.attempts > 0 ? 100.0 * static_cast<double>(counts.conforming) /
+                                                      static_cast<double>(counts.attempts)
+                                                : nan);
+  mean_iterations.Add(counts.drilled > 0 ? static_cast<double>(counts.corrections) /
+                                               static_cast<double>(counts.drilled)
+                                         : nan);
 }
 
 }  // namespace posebudget

@@ -11,6 +11,7 @@
 
 #include "simulation/sample_simulator.h"
 #include "statistics/metric_statistics.h"
+#include "statistics/uncertainty.h"
 
 namespace posebudget {
 
@@ -61,9 +62,35 @@ struct HoleCounts {
   std::int64_t not_converged = 0;  // out of iterations
   std::int64_t unreachable = 0;
   std::int64_t fit_failed = 0;
-  std::int64_t conforming = 0;   // drilled and within every spec limit
-  std::int64_t corrections = 0;  // summed over drilled holes
+  std::int64_t conforming = 0;           // drilled and within every spec limit
+  std::int64_t corrections = 0;          // summed over drilled holes
+  std::int64_t corrections_squares = 0;  // of the corrections, for their spread
   HoleCounts& operator+=(const HoleCounts& other);
+};
+
+// The quantiles every panel figure carries (summary.csv p50 ... p9973).
+constexpr std::array<double, 4> kPanelQuantiles = {0.50, 0.95, 0.99, 0.9973};
+// A batch gives a quantile only with at least this many of its values on
+// either side of it; fewer and the batch quantile is mostly the batch's
+// extreme, whose spread says little about the pooled quantile's.
+constexpr double kMinTailValuesPerBatch = 5.0;
+
+class RunStatistics;
+
+// The batch record of a run's pooled figures: one estimate per block of
+// consecutive samples (see BatchMeans). Blocks are formed by sample index,
+// so the record does not depend on the thread count.
+struct PanelBatches {
+  struct Figures {
+    BatchMeans mean;
+    std::array<BatchMeans, kPanelQuantiles.size()> quantiles;
+    BatchMeans conformance_pct;
+  };
+  std::array<std::array<Figures, kMetricCount>, kStageCount> panel;
+  BatchMeans holes_conformance_pct;  // hole-samples within every limit
+  BatchMeans mean_iterations;        // corrections per drilled hole
+  int blocks = 0;
+  void Record(const RunStatistics& block);
 };
 
 class RunStatistics {
@@ -72,7 +99,15 @@ class RunStatistics {
                 int max_corrections);
 
   void Add(std::int64_t sample_index, const SampleResult& sample);
+  // Exact merge of the accumulated statistics (the batch record is left
+  // alone: it belongs to the run's total, see AddBlock).
   void Merge(const RunStatistics& other);
+  // Merges the statistics of one block of consecutive samples and records
+  // its estimates as one batch.
+  void AddBlock(const RunStatistics& block);
+  // Back to no samples, same layout (the batch record too).
+  void Clear();
+  const PanelBatches& batches() const { return batches_; }
 
   std::int64_t samples() const { return samples_; }
   std::int64_t calibration_failures() const { return calibration_failures_; }
@@ -102,6 +137,7 @@ class RunStatistics {
   const MetricStatistics& FramePosition(Frame f) const { return frame_position_[f]; }
   const MetricStatistics& FrameRotation(Frame f) const { return frame_rotation_[f]; }
   int hole_count() const { return static_cast<int>(holes_.size()); }
+  int max_corrections() const { return static_cast<int>(converged_after_.size()) - 1; }
   const SpecLimits& spec() const { return spec_; }
   const HistogramResolution& resolution() const { return resolution_; }
 
@@ -121,6 +157,7 @@ class RunStatistics {
   std::vector<std::int64_t> converged_after_;
   std::array<MetricStatistics, 3> frame_position_;
   std::array<MetricStatistics, 3> frame_rotation_;
+  PanelBatches batches_;
 };
 
 }  // namespace posebudget

@@ -2,10 +2,13 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "io/input_error.h"
 #include "io/json_writer.h"
+#include "io/number_format.h"
 #include "io/sha256.h"
 #include "version.h"
 
@@ -50,64 +53,189 @@ const Metric kHoleMetrics[] = {Metric::kPosition3d, Metric::kPositionInplane,
 
 }  // namespace
 
-void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out) {
-  CsvWriter csv(out);
-  std::vector<std::string> header = {"metric", "stage", "unit", "n", "mean", "std"};
-  for (const QuantileColumn& q : kSummaryQuantiles) header.push_back(q.name);
-  for (const char* c : {"max", "spec_limit", "conformance_pct"}) header.push_back(c);
-  csv.Header(header);
-  for (int m = 0; m < kMetricCount; ++m) {
-    for (int s = 0; s < kStageCount; ++s) {
-      const Metric metric = static_cast<Metric>(m);
-      const MetricStatistics& stat = statistics.Panel(static_cast<Stage>(s), metric);
-      csv.Text(MetricName(metric)).Text(StageName(static_cast<Stage>(s))).Text(MetricUnit(metric));
-      WriteStatisticColumns(csv, stat);
-      OptionalNumber(csv, stat.spec_limit());
-      OptionalNumber(csv, stat.ConformancePct());
-      csv.EndRow();
-    }
+void AddEstimateColumns(std::vector<std::string>* header, const std::string& name) {
+  for (const char* suffix : {"", "_u", "_ci_lo", "_ci_hi"}) header->push_back(name + suffix);
+}
+
+namespace {
+
+// Decimals that print `x` to two significant digits.
+int TwoDigitDecimals(double x) {
+  return std::max(0, 1 - static_cast<int>(std::floor(std::log10(x))));
+}
+int ResolutionDecimals(double resolution) {
+  return std::max(0, static_cast<int>(std::ceil(-std::log10(resolution) - 1e-9)));
+}
+
+void ExactValue(CsvWriter& csv, double value, double resolution) {
+  if (resolution > 0) {
+    csv.NumberAtResolution(value, resolution);
+  } else {
+    csv.Number(value);
   }
 }
 
+}  // namespace
+
+void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
+                   const UncertaintySettings& settings, const std::string& column,
+                   std::vector<std::string>* flags) {
+  bool resolved = e.u.has_value();
+  if (resolved && resolution > 0 && *e.u < resolution) {
+    resolved = false;
+    flags->push_back(column + "_u:unresolved_below_histogram_bin");
+  } else if (!e.flag.empty()) {
+    flags->push_back(column + "_u:" + e.flag);
+  }
+  if (!resolved) {
+    ExactValue(csv, e.value, resolution);
+    csv.Empty().Empty().Empty();
+    return;
+  }
+  if (settings.full_precision || *e.u <= 0.0) {
+    ExactValue(csv, e.value, resolution);
+    csv.Number(*e.u).Number(*e.ci_lo).Number(*e.ci_hi);
+    return;
+  }
+  int decimals = TwoDigitDecimals(*e.u);
+  if (resolution > 0) decimals = std::min(decimals, ResolutionDecimals(resolution));
+  csv.Text(FormatFixed(e.value, decimals));
+  csv.Text(FormatFixed(*e.u, TwoDigitDecimals(*e.u)));
+  csv.Text(FormatFixed(*e.ci_lo, decimals)).Text(FormatFixed(*e.ci_hi, decimals));
+}
+
+void WriteFlags(CsvWriter& csv, const std::vector<std::string>& flags) {
+  std::string text;
+  for (const std::string& f : flags) text += (text.empty() ? "" : ";") + f;
+  csv.Text(text);
+}
+
+namespace {
+
+// A quantile is interpolated within a bin: printed to 1/100 of the bin's
+// width, and its uncertainty resolved only down to one bin.
+double QuantileResolution(const MetricStatistics& s, double q) {
+  return s.histogram().ResolutionAt(q);
+}
+
+}  // namespace
+
+void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out,
+                     const UncertaintySettings& settings) {
+  CsvWriter csv(out);
+  std::vector<std::string> header = {"metric", "stage", "unit", "n"};
+  AddEstimateColumns(&header, "mean");
+  header.push_back("std");
+  for (const QuantileColumn& q : kSummaryQuantiles) AddEstimateColumns(&header, q.name);
+  for (const char* c : {"max", "spec_limit"}) header.push_back(c);
+  AddEstimateColumns(&header, "conformance_pct");
+  header.push_back("u_flags");
+  csv.Header(header);
+  const double confidence = settings.confidence;
+  for (int m = 0; m < kMetricCount; ++m) {
+    for (int s = 0; s < kStageCount; ++s) {
+      const Metric metric = static_cast<Metric>(m);
+      const Stage stage = static_cast<Stage>(s);
+      const MetricStatistics& stat = statistics.Panel(stage, metric);
+      std::vector<std::string> flags;
+      csv.Text(MetricName(metric)).Text(StageName(stage)).Text(MetricUnit(metric));
+      csv.Integer(stat.count());
+      if (stat.count() == 0) {
+        for (std::size_t i = 0; i < 4 * (kSummaryQuantiles.size() + 1) + 2; ++i) csv.Empty();
+      } else {
+        WriteEstimate(csv, PanelMean(statistics, stage, metric, confidence), 0.0, settings, "mean",
+                      &flags);
+        csv.Number(stat.moments().StandardDeviation());
+        for (std::size_t q = 0; q < kSummaryQuantiles.size(); ++q) {
+          const Estimate e = PanelQuantile(statistics, stage, metric, q, confidence);
+          WriteEstimate(csv, e, QuantileResolution(stat, e.value) / 100.0, settings,
+                        kSummaryQuantiles[q].name, &flags);
+        }
+        csv.Number(stat.moments().Max());
+      }
+      OptionalNumber(csv, stat.spec_limit());
+      if (stat.ConformancePct()) {
+        WriteEstimate(csv, PanelConformancePct(statistics, stage, metric, confidence), 0.0,
+                      settings, "conformance_pct", &flags);
+      } else {
+        csv.Empty().Empty().Empty().Empty();
+      }
+      WriteFlags(csv, flags);
+      csv.EndRow();
+    }
+  }
+  // The all-limits row: a hole-sample conforms when it meets every limit.
+  const HoleCounts counts = statistics.PanelCounts();
+  std::vector<std::string> flags;
+  csv.Text("holes").Text(StageName(Stage::kCompensated)).Empty().Integer(counts.attempts);
+  for (std::size_t i = 0; i < 4 * (kSummaryQuantiles.size() + 1) + 2 + 1; ++i) csv.Empty();
+  if (counts.attempts > 0) {
+    WriteEstimate(csv, HolesConformancePct(statistics, confidence), 0.0, settings,
+                  "conformance_pct", &flags);
+  } else {
+    csv.Empty().Empty().Empty().Empty();
+  }
+  WriteFlags(csv, flags);
+  csv.EndRow();
+}
+
 void WriteHolesCsv(const Study& study, const RunStatistics& statistics, std::ostream& out) {
+  const UncertaintySettings& settings = study.uncertainty;
+  const double confidence = settings.confidence;
   CsvWriter csv(out);
   std::vector<std::string> header = {"hole_id", "x_mm", "y_mm", "z_mm", "n_drilled"};
   for (const Metric metric : kHoleMetrics) {
-    for (const char* stat : {"mean", "std", "p95", "p99", "max"}) {
-      header.push_back(std::string(MetricName(metric)) + "_" + stat + "_" + MetricUnit(metric));
-    }
+    const std::string prefix = std::string(MetricName(metric)) + "_";
+    const std::string unit = std::string("_") + MetricUnit(metric);
+    AddEstimateColumns(&header, prefix + "mean" + unit);
+    header.push_back(prefix + "std" + unit);
+    AddEstimateColumns(&header, prefix + "p95" + unit);
+    AddEstimateColumns(&header, prefix + "p99" + unit);
+    header.push_back(prefix + "max" + unit);
   }
-  for (const char* c : {"mean_iterations", "not_converged_pct", "unreachable_pct", "fit_failed_pct",
-                        "conformance_pct"}) {
+  AddEstimateColumns(&header, "mean_iterations");
+  for (const char* c : {"not_converged_pct", "unreachable_pct", "fit_failed_pct"}) {
     header.push_back(c);
   }
+  AddEstimateColumns(&header, "conformance_pct");
+  header.push_back("u_flags");
   csv.Header(header);
   const auto& holes = study.cell.workpiece.drill_holes;
   for (int i = 0; i < statistics.hole_count(); ++i) {
     const Vec3 p = holes[static_cast<std::size_t>(i)].o_T_h.translation();
     const HoleCounts& counts = statistics.Counts(i);
+    std::vector<std::string> flags;
     csv.Text(holes[static_cast<std::size_t>(i)].id).Number(p.x()).Number(p.y()).Number(p.z());
     csv.Integer(counts.drilled);
     for (const Metric metric : kHoleMetrics) {
       const MetricStatistics& s = statistics.Hole(i, metric);
       if (s.count() == 0) {
-        for (int k = 0; k < 5; ++k) csv.Empty();
+        for (int k = 0; k < 14; ++k) csv.Empty();
         continue;
       }
-      csv.Number(s.moments().Mean()).Number(s.moments().StandardDeviation());
-      WriteQuantile(csv, s, 0.95);
-      WriteQuantile(csv, s, 0.99);
+      const std::string prefix = MetricName(metric);
+      WriteEstimate(csv, HoleMean(statistics, i, metric, confidence), 0.0, settings,
+                    prefix + "_mean", &flags);
+      csv.Number(s.moments().StandardDeviation());
+      for (const auto& [q, name] : {std::pair<double, const char*>{0.95, "_p95"}, {0.99, "_p99"}}) {
+        const Estimate e = HoleQuantile(statistics, i, metric, q, confidence);
+        WriteEstimate(csv, e, QuantileResolution(s, e.value) / 100.0, settings, prefix + name,
+                      &flags);
+      }
       csv.Number(s.moments().Max());
     }
     if (counts.drilled > 0) {
-      csv.Number(static_cast<double>(counts.corrections) / static_cast<double>(counts.drilled));
+      WriteEstimate(csv, HoleMeanIterations(statistics, i, confidence), 0.0, settings,
+                    "mean_iterations", &flags);
     } else {
-      csv.Empty();
+      csv.Empty().Empty().Empty().Empty();
     }
     csv.Number(Percent(counts.not_converged, counts.attempts))
         .Number(Percent(counts.unreachable, counts.attempts))
-        .Number(Percent(counts.fit_failed, counts.attempts))
-        .Number(Percent(counts.conforming, counts.attempts));
+        .Number(Percent(counts.fit_failed, counts.attempts));
+    WriteEstimate(csv, HoleConformancePct(statistics, i, confidence), 0.0, settings,
+                  "conformance_pct", &flags);
+    WriteFlags(csv, flags);
     csv.EndRow();
   }
 }
@@ -135,21 +263,41 @@ void WriteIterationsCsv(const RunStatistics& statistics, std::ostream& out) {
   csv.Number(Percent(uncalibrated, all)).EndRow();
 }
 
-void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out) {
+void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out,
+                         const UncertaintySettings& settings) {
   CsvWriter csv(out);
-  std::vector<std::string> header = {"frame", "quantity", "unit", "n", "mean", "std"};
-  for (const QuantileColumn& q : kSummaryQuantiles) header.push_back(q.name);
+  std::vector<std::string> header = {"frame", "quantity", "unit", "n"};
+  AddEstimateColumns(&header, "mean");
+  header.push_back("std");
+  for (const QuantileColumn& q : kSummaryQuantiles) AddEstimateColumns(&header, q.name);
   header.push_back("max");
+  header.push_back("u_flags");
   csv.Header(header);
+  // One value per calibrated sample: i.i.d. across samples.
+  auto row = [&](const char* frame, const char* quantity, const char* unit,
+                 const MetricStatistics& s) {
+    std::vector<std::string> flags;
+    csv.Text(frame).Text(quantity).Text(unit).Integer(s.count());
+    if (s.count() == 0) {
+      for (std::size_t i = 0; i < 4 * (kSummaryQuantiles.size() + 1) + 2; ++i) csv.Empty();
+    } else {
+      WriteEstimate(csv, MeanOfIid(s.moments(), settings.confidence), 0.0, settings, "mean",
+                    &flags);
+      csv.Number(s.moments().StandardDeviation());
+      for (const QuantileColumn& q : kSummaryQuantiles) {
+        const Estimate e = QuantileOfIid(s, q.p, settings.confidence);
+        WriteEstimate(csv, e, QuantileResolution(s, e.value) / 100.0, settings, q.name, &flags);
+      }
+      csv.Number(s.moments().Max());
+    }
+    WriteFlags(csv, flags);
+    csv.EndRow();
+  };
   const char* const kFrames[3] = {"tool_frame", "base_frame", "workpiece_frame"};
   for (int f = 0; f < 3; ++f) {
     const auto frame = static_cast<RunStatistics::Frame>(f);
-    csv.Text(kFrames[f]).Text("position_error").Text("mm");
-    WriteStatisticColumns(csv, statistics.FramePosition(frame));
-    csv.EndRow();
-    csv.Text(kFrames[f]).Text("rotation_error").Text("deg");
-    WriteStatisticColumns(csv, statistics.FrameRotation(frame));
-    csv.EndRow();
+    row(kFrames[f], "position_error", "mm", statistics.FramePosition(frame));
+    row(kFrames[f], "rotation_error", "deg", statistics.FrameRotation(frame));
   }
 }
 
@@ -243,10 +391,10 @@ std::ostream& ReportWriter::Open(const std::string& name) {
 }
 
 void ReportWriter::WriteRunReports(const RunStatistics& statistics) {
-  WriteSummaryCsv(statistics, Open("summary.csv"));
+  WriteSummaryCsv(statistics, Open("summary.csv"), study_.uncertainty);
   WriteHolesCsv(study_, statistics, Open("holes.csv"));
   WriteIterationsCsv(statistics, Open("iterations.csv"));
-  WriteCalibrationCsv(statistics, Open("calibration.csv"));
+  WriteCalibrationCsv(statistics, Open("calibration.csv"), study_.uncertainty);
 }
 
 void ReportWriter::Commit(const RunSummary& run, const RunStatistics* statistics) {

@@ -9,6 +9,7 @@
 
 #include "io/atomic_files.h"
 #include "io/csv.h"
+#include "simulation/figure_uncertainty.h"
 #include "simulation/monte_carlo.h"
 #include "study/study.h"
 
@@ -26,11 +27,28 @@ void WriteQuantile(CsvWriter& csv, const MetricStatistics& s, double p);
 // n, mean, std, the summary quantiles, max of `s` (empty cells when n = 0).
 void WriteStatisticColumns(CsvWriter& csv, const MetricStatistics& s);
 
+// The column names of a figure with its uncertainty: `name`, `name_u`,
+// `name_ci_lo`, `name_ci_hi`.
+void AddEstimateColumns(std::vector<std::string>* header, const std::string& name);
+// The four cells of `e`. Without full precision the value and the interval
+// are rounded to the decimal of the second significant digit of u (u itself
+// to two significant digits), never finer than `resolution` (> 0: the value
+// is known only to it, e.g. a histogram quantile; 0: exact). A u below
+// `resolution` is not resolved by the statistics: its cells stay empty and
+// "unresolved" is noted. Notes ("column:why") go to `flags`.
+void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
+                   const UncertaintySettings& settings, const std::string& column,
+                   std::vector<std::string>* flags);
+// The flags of a row as one cell ("a:why;b:why"), empty when none.
+void WriteFlags(CsvWriter& csv, const std::vector<std::string>& flags);
+
 // summary.csv, holes.csv, iterations.csv, calibration.csv for `statistics`.
-void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out);
+void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out,
+                     const UncertaintySettings& settings = {});
 void WriteHolesCsv(const Study& study, const RunStatistics& statistics, std::ostream& out);
 void WriteIterationsCsv(const RunStatistics& statistics, std::ostream& out);
-void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out);
+void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out,
+                         const UncertaintySettings& settings = {});
 
 // manifest.json: tool, commit, the resolved study and its hash, seed,
 // samples, threads, wall time, rate, the statistics' methods, and `reports`.

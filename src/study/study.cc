@@ -337,6 +337,8 @@ Study ReadStudy(const StudyTree& source) {
     r.position.octave_bins = r.angle.octave_bins =
         static_cast<int>(s.Integer("octave_bins", 256, InRange(4, 4096)));
     r.hole_bin_factor = static_cast<int>(s.Integer("hole_bin_factor", 10, InRange(1, 1000)));
+    study.uncertainty.confidence = s.Number("confidence", 0.95, InRange(0.5, 0.9999));
+    study.uncertainty.full_precision = s.Boolean("full_precision", false);
     for (const auto& [key, layout] :
          {std::pair<const char*, HistogramLayout*>{"position", &r.position}, {"angle", &r.angle}}) {
       if (layout->fine_range / layout->bin_width > 2e6) {

@@ -86,6 +86,7 @@ struct Study {
   CompensationSettings compensation;
   SpecLimits spec;
   HistogramResolution resolution;
+  UncertaintySettings uncertainty;  // statistics.confidence, statistics.full_precision
 
   BudgetSettings budget;
   LayoutSettings layouts;

@@ -43,11 +43,11 @@ void StudyProgress::Finished(const RunSummary& run) {
 
 namespace {
 
-class VariantSink : public SampleSink {
+class VariantSink : public StatisticsSink {
  public:
   VariantSink(int holes, const Study& study, int max_corrections,
               const std::vector<HoleValue>& extractors, std::vector<std::vector<double>>* values)
-      : statistics(holes, study.spec, study.resolution, max_corrections),
+      : StatisticsSink(holes, study.spec, study.resolution, max_corrections),
         holes_(holes),
         extractors_(extractors),
         values_(values) {}
@@ -64,7 +64,6 @@ class VariantSink : public SampleSink {
       }
     }
   }
-  RunStatistics statistics;
 
  private:
   int holes_;
@@ -91,18 +90,16 @@ VariantResult RunVariant(const Study& study, const Variant& variant, const Inver
       std::vector<std::vector<double>>(
           values.size(), std::vector<double>(static_cast<std::size_t>(count * holes), kMissing))};
   const std::uint64_t seed = study.seed;
-  std::vector<std::unique_ptr<SampleSink>> sinks;
-  result.summary = RunSamples(
-      inputs, count,
+  // Blocks by sample index (the run's batch record, see RunStatisticsInBlocks).
+  result.summary = RunStatisticsInBlocks(
+      inputs, FixedBlocks(count),
       address_of ? address_of
                  : [seed](std::int64_t i) { return SampleAddress::ForSample(seed, i); },
       [&](int) {
         return std::make_unique<VariantSink>(holes, study, variant.compensation.max_corrections,
                                              values, &result.values);
       },
-      &sinks, progress.Control());
-  for (const auto& sink : sinks)
-    result.statistics.Merge(static_cast<VariantSink&>(*sink).statistics);
+      progress.Control(), &result.statistics);
   progress.Finished(result.summary);
   return result;
 }

@@ -39,10 +39,21 @@ TEST_F(RunCommandTest, WritesEveryReportWithHeadersAndUnits) {
     }
   }
   const std::vector<CsvRow> summary = ReadCsvFile((out / "summary.csv").string());
-  EXPECT_EQ(summary[0].fields,
-            (std::vector<std::string>{"metric", "stage", "unit", "n", "mean", "std", "p50", "p95",
-                                      "p99", "p9973", "max", "spec_limit", "conformance_pct"}));
-  EXPECT_EQ(summary.size(), 1u + 5 * 3);  // 5 metrics x 3 stages
+  std::vector<std::string> expected = {"metric", "stage", "unit", "n"};
+  for (const char* figure :
+       {"mean", "std", "p50", "p95", "p99", "p9973", "max", "spec_limit", "conformance_pct"}) {
+    expected.push_back(figure);
+    if (std::string(figure) == "std" || std::string(figure) == "max" ||
+        std::string(figure) == "spec_limit") {
+      continue;
+    }
+    for (const char* suffix : {"_u", "_ci_lo", "_ci_hi"})
+      expected.push_back(figure + std::string(suffix));
+  }
+  expected.push_back("u_flags");
+  EXPECT_EQ(summary[0].fields, expected);
+  EXPECT_EQ(summary.size(), 1u + 5 * 3 + 1);  // 5 metrics x 3 stages, and all limits
+  EXPECT_EQ(summary.back().fields[0], "holes");
   const std::vector<CsvRow> holes = ReadCsvFile((out / "holes.csv").string());
   EXPECT_EQ(holes.size(), 1u + 55);
   EXPECT_EQ(holes[0].fields[1], "x_mm");
