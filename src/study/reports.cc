@@ -302,7 +302,8 @@ void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out,
 }
 
 std::string ManifestJson(const Study& study, const RunSummary& run,
-                         const std::vector<std::string>& reports, const RunStatistics* statistics) {
+                         const std::vector<std::string>& reports, const RunStatistics* statistics,
+                         const std::vector<std::pair<std::string, std::string>>& sections) {
   const std::string resolved = ConfigToJson(study.resolved);
   JsonWriter json;
   json.BeginObject();
@@ -353,6 +354,7 @@ std::string ManifestJson(const Study& study, const RunSummary& run,
     json.EndArray();
     json.EndObject();
   }
+  for (const auto& [key, text] : sections) json.Raw(key, text);
   json.BeginArray("warnings");
   for (const std::string& w : study.warnings) json.String(w);
   json.EndArray();
@@ -399,7 +401,8 @@ void ReportWriter::WriteRunReports(const RunStatistics& statistics) {
 
 void ReportWriter::Commit(const RunSummary& run, const RunStatistics* statistics) {
   names_.push_back("manifest.json");
-  files_.Open(directory_ + "/manifest.json") << ManifestJson(study_, run, names_, statistics);
+  files_.Open(directory_ + "/manifest.json")
+      << ManifestJson(study_, run, names_, statistics, manifest_sections_);
   files_.Commit();
 }
 

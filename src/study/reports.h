@@ -52,8 +52,10 @@ void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out,
 
 // manifest.json: tool, commit, the resolved study and its hash, seed,
 // samples, threads, wall time, rate, the statistics' methods, and `reports`.
+// `sections`: further (key, JSON text) entries, e.g. "precision".
 std::string ManifestJson(const Study& study, const RunSummary& run,
-                         const std::vector<std::string>& reports, const RunStatistics* statistics);
+                         const std::vector<std::string>& reports, const RunStatistics* statistics,
+                         const std::vector<std::pair<std::string, std::string>>& sections = {});
 
 // The process's peak resident memory so far (MB), for the manifest.
 double PeakMemoryMb();
@@ -70,6 +72,10 @@ class ReportWriter {
   std::ostream& Open(const std::string& name);
   // summary.csv, holes.csv, iterations.csv and calibration.csv.
   void WriteRunReports(const RunStatistics& statistics);
+  // A further manifest entry (key, JSON text), written by Commit.
+  void AddManifestSection(const std::string& key, const std::string& json) {
+    manifest_sections_.emplace_back(key, json);
+  }
   // Writes manifest.json (listing every file, itself included) and commits.
   void Commit(const RunSummary& run, const RunStatistics* statistics);
 
@@ -81,6 +87,7 @@ class ReportWriter {
   std::string directory_;
   std::vector<std::string> names_;
   AtomicFileSet files_;
+  std::vector<std::pair<std::string, std::string>> manifest_sections_;
 };
 
 // Creates `directory` (and parents); throws InputError if it cannot.

@@ -272,6 +272,16 @@ Study ReadStudy(const StudyTree& source) {
       if (kStudyTypes[i] == type) study.type = static_cast<StudyType>(i);
     study.samples = s.Integer("samples", 10000, IntegerAtLeast(1));
     study.seed = static_cast<std::uint64_t>(s.Integer("seed", 1, IntegerAtLeast(0)));
+    const ConfigNode* spec = top.Node("spec");
+    s.ReadOptionalMap("precision", [&](const ConfigReader& p) {
+      study.precision = ReadPrecision(p, study.samples, spec && spec->Find("rotation_deg"));
+      if (study.type != StudyType::kMonteCarlo) {
+        s.Fail("precision",
+               "running to a precision is implemented for monte_carlo studies; "
+               "this study is " +
+                   type);
+      }
+    });
     if (study.name.empty() || study.name.find_first_of("/\\") != std::string::npos) {
       s.Fail("name", "must be a non-empty name without slashes (it names the report folder)");
     }
@@ -375,15 +385,17 @@ Study ReadStudy(const StudyTree& source) {
   const std::string problem = study.errors.Validate();
   if (!problem.empty()) throw InputError(path + ": errors." + problem);
   const std::int64_t holes = static_cast<std::int64_t>(study.cell.workpiece.drill_holes.size());
+  const std::int64_t most_samples =
+      study.precision.enabled() ? study.precision.max_samples : study.samples;
   // Histogram bins count in 32 bits and the panel histograms see every hole
   // of every sample.
-  if (study.samples * std::max<std::int64_t>(holes, 1) > std::int64_t{4294967295}) {
-    throw InputError(path + ": study.samples: " + std::to_string(study.samples) + " samples x " +
+  if (most_samples * std::max<std::int64_t>(holes, 1) > std::int64_t{4294967295}) {
+    throw InputError(path + ": study.samples: " + std::to_string(most_samples) + " samples x " +
                      std::to_string(holes) + " holes exceeds the 2^32 - 1 values a histogram bin " +
                      "can count; split the run");
   }
-  if (study.samples * holes > ExactMoments::kMaxCount) {
-    throw InputError(path + ": study.samples: " + std::to_string(study.samples) + " samples x " +
+  if (most_samples * holes > ExactMoments::kMaxCount) {
+    throw InputError(path + ": study.samples: " + std::to_string(most_samples) + " samples x " +
                      std::to_string(holes) + " holes exceeds the statistics' capacity of " +
                      std::to_string(ExactMoments::kMaxCount) + " values");
   }
@@ -446,6 +458,11 @@ void SetTreeNumber(ConfigNode* tree, const std::string& path, double value) {
 
 void OverrideSamples(Study* study, std::int64_t samples) {
   if (samples < 1) throw InputError("--samples must be >= 1");
+  if (study->precision.enabled() && samples > study->precision.max_samples) {
+    throw InputError("--samples " + std::to_string(samples) +
+                     " exceeds study.precision.max_samples (" +
+                     std::to_string(study->precision.max_samples) + ")");
+  }
   study->samples = samples;
   study->resolved.Find("study")->Set("samples", ConfigNode::Scalar(std::to_string(samples)));
 }

@@ -12,6 +12,7 @@
 #include "simulation/cell_design.h"
 #include "simulation/error_model.h"
 #include "simulation/run_statistics.h"
+#include "study/precision.h"
 
 namespace posebudget {
 
@@ -79,6 +80,9 @@ struct Study {
   StudyType type = StudyType::kMonteCarlo;
   std::int64_t samples = 10000;
   std::uint64_t seed = 1;
+  // study.precision: run in blocks until every target is met (see
+  // study/precision.h); empty: a fixed run of `samples`.
+  PrecisionSettings precision;
 
   CellDesign cell;
   ErrorModel errors;

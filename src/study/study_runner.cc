@@ -51,29 +51,48 @@ StudyOutcome RunMonteCarloStudy(const Study& study, const StudyRunOptions& optio
   inputs.ik = &ik;
   inputs.sources = study.sources;
   inputs.compensation = study.compensation;
+  const std::int64_t limit =
+      study.precision.enabled() ? study.precision.max_samples : study.samples;
   RunControl control;
   control.threads = options.threads;
   control.interrupt = options.interrupt;
   if (options.progress) {
-    control.progress = [&](std::int64_t done) { options.progress(done, study.samples); };
+    control.progress = [&](std::int64_t done) { options.progress(done, limit); };
   }
-  const MonteCarloResult result =
-      RunMonteCarlo(inputs, study.seed, study.samples, study.spec, study.resolution, control);
+  // Fixed or to a precision, the run goes block by block (batch means);
+  // the record of each block boundary gives convergence.csv.
+  PrecisionRun precision(study.precision, study.samples, study.uncertainty.confidence);
+  const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
+  const int max_corrections = study.compensation.max_corrections;
+  MonteCarloResult result{{}, RunStatistics(holes, study.spec, study.resolution, max_corrections)};
+  const std::uint64_t seed = study.seed;
+  result.summary = RunStatisticsInBlocks(
+      inputs, precision.Schedule(),
+      [seed](std::int64_t i) { return SampleAddress::ForSample(seed, i); },
+      [&](int) {
+        return std::make_unique<StatisticsSink>(holes, study.spec, study.resolution,
+                                                max_corrections);
+      },
+      control, &result.statistics,
+      [&](std::int64_t end) { precision.AfterBlock(result.statistics, end); });
   StudyOutcome outcome;
   outcome.samples_done = result.summary.samples_done;
-  outcome.samples_total = study.samples;
+  outcome.samples_total = precision.adaptive() ? result.summary.samples_done : study.samples;
   outcome.interrupted = result.summary.interrupted;
   if (outcome.interrupted) return outcome;
   ReportWriter writer(study, options.output_directory);
   writer.WriteRunReports(result.statistics);
+  precision.WriteConvergenceCsv(writer.Open("convergence.csv"));
+  writer.AddManifestSection("precision", precision.ManifestJson());
   writer.Commit(result.summary, &result.statistics);
   outcome.directory = writer.directory();
   outcome.reports = writer.names();
   std::ostringstream summary;
-  summary << study.samples << " samples in " << FormatFixed(result.summary.wall_seconds, 2)
-          << " s (" << FormatFixed(result.summary.samples_done / result.summary.wall_seconds, 0)
+  summary << result.summary.samples_done << " samples in "
+          << FormatFixed(result.summary.wall_seconds, 2) << " s ("
+          << FormatFixed(result.summary.samples_done / result.summary.wall_seconds, 0)
           << " samples/s, " << result.summary.threads << " threads)\n"
-          << PanelSummary(result.statistics);
+          << PanelSummary(result.statistics) << precision.Summary();
   outcome.summary = summary.str();
   return outcome;
 }
@@ -84,7 +103,7 @@ std::int64_t TotalSamples(const Study& study) {
   if (study.type == StudyType::kBudget) return BudgetSamples(study);
   if (study.type == StudyType::kLayouts) return LayoutSamples(study);
   if (study.type == StudyType::kSweep) return SweepSamples(study);
-  return study.samples;
+  return study.precision.enabled() ? study.precision.max_samples : study.samples;
 }
 
 StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options) {

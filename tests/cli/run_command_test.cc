@@ -15,7 +15,7 @@ using testing::RunPosebudget;
 
 const std::string kBaseline = std::string(POSEBUDGET_SOURCE_DIR) + "/studies/baseline.yaml";
 const std::vector<std::string> kCsvReports = {"summary.csv", "holes.csv", "iterations.csv",
-                                              "calibration.csv"};
+                                              "calibration.csv", "convergence.csv"};
 
 class RunCommandTest : public ::testing::Test {
  protected:
