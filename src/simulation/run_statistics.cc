@@ -55,9 +55,33 @@ std::optional<double> SpecLimits::Limit(Metric metric) const {
 }
 
 bool SpecLimits::Conforms(const HoleResidual& r) const {
-  return MetricValue(r, Metric::kPositionInplane) <= *Limit(Metric::kPositionInplane) &&
-         MetricValue(r, Metric::kPositionNormal) <= *Limit(Metric::kPositionNormal) &&
-         MetricValue(r, Metric::kNormality) <= *Limit(Metric::kNormality);
+  const bool inplane =
+      position_x_mm ? std::abs(r.position_x_mm) <= *position_x_mm &&
+                          std::abs(r.position_y_mm) <= *position_y_mm
+                    : MetricValue(r, Metric::kPositionInplane) <= *Limit(Metric::kPositionInplane);
+  const bool normal =
+      r.position_normal_mm >= LowerLimit(2) && r.position_normal_mm <= UpperLimit(2);
+  return inplane && normal && MetricValue(r, Metric::kNormality) <= *Limit(Metric::kNormality);
+}
+
+double SpecLimits::UpperLimit(int axis) const {
+  if (axis == 0) return position_x_mm ? *position_x_mm : position_mm;
+  if (axis == 1) return position_y_mm ? *position_y_mm : position_mm;
+  return countersink_max_mm ? *countersink_max_mm : *Limit(Metric::kPositionNormal);
+}
+
+double SpecLimits::LowerLimit(int axis) const {
+  if (axis == 2 && countersink_min_mm) return *countersink_min_mm;
+  return -UpperLimit(axis);
+}
+
+const char* CapabilityAxisName(int axis) {
+  constexpr const char* kNames[kCapabilityAxes] = {"tag_x", "tag_y", "normal"};
+  return kNames[axis];
+}
+
+double CapabilityValue(const HoleResidual& r, int axis) {
+  return axis == 0 ? r.position_x_mm : axis == 1 ? r.position_y_mm : r.position_normal_mm;
 }
 
 HistogramLayout HistogramResolution::ForHole(Metric metric) const {
@@ -98,6 +122,7 @@ RunStatistics::RunStatistics(int holes, const SpecLimits& spec,
              MakeSet(spec, resolution, false)},
       holes_(static_cast<std::size_t>(holes), MakeSet(spec, resolution, true)),
       counts_(static_cast<std::size_t>(holes)),
+      hole_capability_(static_cast<std::size_t>(holes)),
       converged_after_(static_cast<std::size_t>(max_corrections) + 1, 0),
       frame_position_{MetricStatistics(resolution.position, std::nullopt),
                       MetricStatistics(resolution.position, std::nullopt),
@@ -145,6 +170,13 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
       ++converged_after_[static_cast<std::size_t>(hole.corrections)];
     }
     counts.conforming += spec_.Conforms(hole.compensated);
+    for (int a = 0; a < kCapabilityAxes; ++a) {
+      const double x = CapabilityValue(hole.compensated, a);
+      const double lower = spec_.LowerLimit(a);
+      const double upper = spec_.UpperLimit(a);
+      hole_capability_[i][static_cast<std::size_t>(a)].Add(x, lower, upper);
+      panel_capability_[static_cast<std::size_t>(a)].Add(x, lower, upper);
+    }
     const HoleResidual* stages[kStageCount] = {&hole.open_loop, &hole.apparent, &hole.compensated};
     for (int m = 0; m < kMetricCount; ++m) {
       const Metric metric = static_cast<Metric>(m);
@@ -171,9 +203,17 @@ void RunStatistics::Merge(const RunStatistics& other) {
   for (std::size_t i = 0; i < holes_.size(); ++i) {
     for (int m = 0; m < kMetricCount; ++m) holes_[i][m].Merge(other.holes_[i][m]);
     counts_[i] += other.counts_[i];
+    for (int a = 0; a < kCapabilityAxes; ++a) {
+      hole_capability_[i][static_cast<std::size_t>(a)].Merge(
+          other.hole_capability_[i][static_cast<std::size_t>(a)]);
+    }
   }
   for (std::size_t k = 0; k < converged_after_.size(); ++k)
     converged_after_[k] += other.converged_after_[k];
+  for (int a = 0; a < kCapabilityAxes; ++a) {
+    panel_capability_[static_cast<std::size_t>(a)].Merge(
+        other.panel_capability_[static_cast<std::size_t>(a)]);
+  }
   for (int f = 0; f < 3; ++f) {
     frame_position_[f].Merge(other.frame_position_[f]);
     frame_rotation_[f].Merge(other.frame_rotation_[f]);
@@ -219,6 +259,13 @@ void PanelBatches::Record(const RunStatistics& block) {
   holes_conformance_pct.Add(counts.attempts > 0 ? 100.0 * static_cast<double>(counts.conforming) /
                                                       static_cast<double>(counts.attempts)
                                                 : nan);
+  for (int a = 0; a < kCapabilityAxes; ++a) {
+    const AxisCapability& c = block.PanelCapability()[static_cast<std::size_t>(a)];
+    const std::int64_t n = c.moments.count();
+    capability_mean[static_cast<std::size_t>(a)].Add(n > 0 ? c.moments.Mean() : nan);
+    capability_ppm[static_cast<std::size_t>(a)].Add(
+        n > 0 ? 1e6 * static_cast<double>(c.below + c.above) / static_cast<double>(n) : nan);
+  }
   mean_iterations.Add(counts.drilled > 0 ? static_cast<double>(counts.corrections) /
                                                static_cast<double>(counts.drilled)
                                          : nan);

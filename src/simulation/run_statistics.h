@@ -38,11 +38,46 @@ struct SpecLimits {
   std::optional<double> position_normal_mm;  // default: position_mm
   double normality_deg = 0.5;
   std::optional<double> rotation_deg;  // none by default
+  // Per-axis in-plane zone: |along Tag X| <= position_x_mm and |along Tag Y|
+  // <= position_y_mm (both set or neither). Unset: the radial zone
+  // in-plane <= position_mm (true position, zone diameter 2 x position_mm).
+  std::optional<double> position_x_mm;
+  std::optional<double> position_y_mm;
+  // Signed countersink-depth window along the normal (+ = deeper). Unset:
+  // |along the normal| <= the normal position limit.
+  std::optional<double> countersink_min_mm;
+  std::optional<double> countersink_max_mm;
   std::optional<double> Limit(Metric metric) const;
   // A drilled hole conforms when its in-plane position, normality and
-  // along-normal position are all within their limits.
+  // along-normal position are all within their limits (zones as above).
   bool Conforms(const HoleResidual& r) const;
+  // Signed limits of a capability axis (0: Tag X, 1: Tag Y, 2: normal).
+  double LowerLimit(int axis) const;
+  double UpperLimit(int axis) const;
 };
+
+// Process capability of the signed compensated residual along one axis of
+// the hole's Tag frame: exact moments (bias, sd) and exact counts beyond
+// the lower and upper spec limits.
+constexpr int kCapabilityAxes = 3;  // Tag X, Tag Y, normal (countersink depth)
+const char* CapabilityAxisName(int axis);
+double CapabilityValue(const HoleResidual& r, int axis);
+struct AxisCapability {
+  ExactMoments moments;
+  std::int64_t below = 0;
+  std::int64_t above = 0;
+  void Add(double x, double lower, double upper) {
+    moments.Add(x);
+    below += x < lower;
+    above += x > upper;
+  }
+  void Merge(const AxisCapability& o) {
+    moments.Merge(o.moments);
+    below += o.below;
+    above += o.above;
+  }
+};
+using CapabilitySet = std::array<AxisCapability, kCapabilityAxes>;
 
 // Histogram layouts; quantiles are exact to one bin. Per-hole histograms
 // (holes.csv) use bins `hole_bin_factor` times wider and a quarter of the
@@ -89,6 +124,9 @@ struct PanelBatches {
   std::array<std::array<Figures, kMetricCount>, kStageCount> panel;
   BatchMeans holes_conformance_pct;  // hole-samples within every limit
   BatchMeans mean_iterations;        // corrections per drilled hole
+  // Per capability axis: the signed mean (bias) and the ppm out of spec.
+  std::array<BatchMeans, kCapabilityAxes> capability_mean;
+  std::array<BatchMeans, kCapabilityAxes> capability_ppm;
   int blocks = 0;
   void Record(const RunStatistics& block);
 };
@@ -128,6 +166,11 @@ class RunStatistics {
     return holes_[static_cast<std::size_t>(hole)][static_cast<int>(metric)];
   }
   const HoleCounts& Counts(int hole) const { return counts_[static_cast<std::size_t>(hole)]; }
+  // Capability of the compensated residual, of one hole and of the panel.
+  const CapabilitySet& HoleCapability(int hole) const {
+    return hole_capability_[static_cast<std::size_t>(hole)];
+  }
+  const CapabilitySet& PanelCapability() const { return panel_capability_; }
   HoleCounts PanelCounts() const;
   // Drilled holes that converged after k corrections, k = 0..max_corrections.
   const std::vector<std::int64_t>& converged_after() const { return converged_after_; }
@@ -154,6 +197,8 @@ class RunStatistics {
   std::array<MetricSet, kStageCount> panel_;
   std::vector<MetricSet> holes_;
   std::vector<HoleCounts> counts_;
+  std::vector<CapabilitySet> hole_capability_;
+  CapabilitySet panel_capability_;
   std::vector<std::int64_t> converged_after_;
   std::array<MetricStatistics, 3> frame_position_;
   std::array<MetricStatistics, 3> frame_rotation_;

@@ -140,8 +140,9 @@ Estimate PercentOfIid(std::int64_t k, std::int64_t n, double confidence) {
   const double z2 = z * z;
   const double centre = (p + z2 / (2.0 * nn)) / (1.0 + z2 / nn);
   const double half = z / (1.0 + z2 / nn) * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
-  e.ci_lo = 100.0 * std::max(0.0, centre - half);
-  e.ci_hi = 100.0 * std::min(1.0, centre + half);
+  // At k = 0 (k = n) the bound is 0 (1) exactly; rounding would leave 1e-13.
+  e.ci_lo = k == 0 ? 0.0 : 100.0 * std::max(0.0, centre - half);
+  e.ci_hi = k == n ? 100.0 : 100.0 * std::min(1.0, centre + half);
   return e;
 }
 

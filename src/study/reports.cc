@@ -10,6 +10,7 @@
 #include "io/json_writer.h"
 #include "io/number_format.h"
 #include "io/sha256.h"
+#include "study/capability_report.h"
 #include "version.h"
 
 namespace posebudget {
@@ -397,6 +398,7 @@ void ReportWriter::WriteRunReports(const RunStatistics& statistics) {
   WriteHolesCsv(study_, statistics, Open("holes.csv"));
   WriteIterationsCsv(statistics, Open("iterations.csv"));
   WriteCalibrationCsv(statistics, Open("calibration.csv"), study_.uncertainty);
+  WriteCapabilityCsv(study_, statistics, Open("capability.csv"));
 }
 
 void ReportWriter::Commit(const RunSummary& run, const RunStatistics* statistics) {

@@ -337,6 +337,23 @@ Study ReadStudy(const StudyTree& source) {
         s.Number("position_normal_mm", study.spec.position_mm, GreaterThan(0));
     study.spec.normality_deg = s.Number("normality_deg", 0.5, GreaterThan(0));
     if (s.Has("rotation_deg")) study.spec.rotation_deg = s.Number("rotation_deg", GreaterThan(0));
+    // Per-axis in-plane zone (replaces the radial one in the all-limits
+    // conformance and sets the capability limits along Tag X / Y).
+    if (s.Has("position_x_mm") != s.Has("position_y_mm")) {
+      s.Fail(s.Has("position_x_mm") ? "position_x_mm" : "position_y_mm",
+             "a per-axis zone needs both position_x_mm and position_y_mm");
+    }
+    if (s.Has("position_x_mm")) {
+      study.spec.position_x_mm = s.Number("position_x_mm", GreaterThan(0));
+      study.spec.position_y_mm = s.Number("position_y_mm", GreaterThan(0));
+    }
+    s.ReadOptionalMap("countersink_depth_mm", [&](const ConfigReader& w) {
+      study.spec.countersink_min_mm = w.Number("min");
+      study.spec.countersink_max_mm = w.Number("max");
+      if (!(*study.spec.countersink_min_mm < *study.spec.countersink_max_mm)) {
+        w.Fail("max", "must be greater than min");
+      }
+    });
   });
   section("statistics", [&](const ConfigReader& s) {
     HistogramResolution& r = study.resolution;

@@ -88,3 +88,29 @@ BENCHMARK(BM_BaselineCalibrationOnly)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace posebudget
+
+namespace posebudget {
+namespace {
+
+// The bookkeeping of one block boundary of the batch-means record on the
+// baseline's 55 holes and default histograms, with 2 threads: the second
+// thread's statistics merged into the first's, the block added to the
+// total (merge + batch estimates), both cleared. A run has 32 of them;
+// compare 32 x this with the run's time (samples / BM_WholeSample rate).
+void BM_BlockBoundary(benchmark::State& state) {
+  const Study& study = Baseline();
+  const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
+  RunStatistics total(holes, study.spec, study.resolution, study.compensation.max_corrections);
+  RunStatistics first = total, second = total;
+  for (auto _ : state) {
+    first.Merge(second);
+    second.Clear();
+    total.AddBlock(first);
+    first.Clear();
+    benchmark::DoNotOptimize(total);
+  }
+}
+BENCHMARK(BM_BlockBoundary)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace posebudget
