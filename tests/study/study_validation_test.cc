@@ -205,3 +205,23 @@ TEST_F(StudyValidationTest, BudgetGroupsAndSweepPathsAreChecked) {
 
 }  // namespace
 }  // namespace posebudget
+
+namespace posebudget {
+namespace {
+
+TEST_F(StudyValidationTest, SpecZonesAndPrecisionSections) {
+  ExpectRejected(Study("", "spec: {position_x_mm: 0.1}\n"),
+                 {"spec.position_x_mm: a per-axis zone needs both position_x_mm and "
+                  "position_y_mm"});
+  ExpectRejected(Study("", "spec: {countersink_depth_mm: {min: 0.1, max: -0.1}}\n"),
+                 {"spec.countersink_depth_mm.max: must be greater than min"});
+  ExpectRejected(Study("  type: budget\n  precision:\n    max_samples: 100\n    targets:\n"
+                       "      - {metric: holes, statistic: conformance_pct, tolerance: 1}\n"),
+                 {"study.precision: running to a precision is implemented for monte_carlo "
+                  "studies; this study is budget"});
+  ExpectRejected(Study("", "statistics: {confidence: 1.5}\n"),
+                 {"statistics.confidence: expected a number in [0.5, 0.9999]"});
+}
+
+}  // namespace
+}  // namespace posebudget
