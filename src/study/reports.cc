@@ -328,6 +328,13 @@ std::string ManifestJson(const Study& study, const RunSummary& run,
   json.String("quantile_method",
               "fixed-layout histogram; the ceil(p*n)-th smallest value, interpolated within its "
               "bin; error below one bin");
+  json.Number("confidence", study.uncertainty.confidence);
+  json.Boolean("full_precision", study.uncertainty.full_precision);
+  json.String("uncertainty_method",
+              "pooled figures: batch means over blocks of consecutive samples (u = sd of the "
+              "batch estimates / sqrt(B), Student t interval on B - 1 df); per-hole and frame "
+              "figures: i.i.d. over samples (t interval for means, Wilson for conformance, order "
+              "statistics for quantiles)");
   json.String("position_histogram_mm", study.resolution.position.Describe());
   json.String("angle_histogram_deg", study.resolution.angle.Describe());
   json.String("per_hole_position_histogram_mm",
