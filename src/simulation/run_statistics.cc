@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "geometry/pose_math.h"
@@ -54,9 +55,33 @@ std::optional<double> SpecLimits::Limit(Metric metric) const {
 }
 
 bool SpecLimits::Conforms(const HoleResidual& r) const {
-  return MetricValue(r, Metric::kPositionInplane) <= *Limit(Metric::kPositionInplane) &&
-         MetricValue(r, Metric::kPositionNormal) <= *Limit(Metric::kPositionNormal) &&
-         MetricValue(r, Metric::kNormality) <= *Limit(Metric::kNormality);
+  const bool inplane =
+      position_x_mm ? std::abs(r.position_x_mm) <= *position_x_mm &&
+                          std::abs(r.position_y_mm) <= *position_y_mm
+                    : MetricValue(r, Metric::kPositionInplane) <= *Limit(Metric::kPositionInplane);
+  const bool normal =
+      r.position_normal_mm >= LowerLimit(2) && r.position_normal_mm <= UpperLimit(2);
+  return inplane && normal && MetricValue(r, Metric::kNormality) <= *Limit(Metric::kNormality);
+}
+
+double SpecLimits::UpperLimit(int axis) const {
+  if (axis == 0) return position_x_mm ? *position_x_mm : position_mm;
+  if (axis == 1) return position_y_mm ? *position_y_mm : position_mm;
+  return countersink_max_mm ? *countersink_max_mm : *Limit(Metric::kPositionNormal);
+}
+
+double SpecLimits::LowerLimit(int axis) const {
+  if (axis == 2 && countersink_min_mm) return *countersink_min_mm;
+  return -UpperLimit(axis);
+}
+
+const char* CapabilityAxisName(int axis) {
+  constexpr const char* kNames[kCapabilityAxes] = {"tag_x", "tag_y", "normal"};
+  return kNames[axis];
+}
+
+double CapabilityValue(const HoleResidual& r, int axis) {
+  return axis == 0 ? r.position_x_mm : axis == 1 ? r.position_y_mm : r.position_normal_mm;
 }
 
 HistogramLayout HistogramResolution::ForHole(Metric metric) const {
@@ -74,6 +99,7 @@ HoleCounts& HoleCounts::operator+=(const HoleCounts& o) {
   fit_failed += o.fit_failed;
   conforming += o.conforming;
   corrections += o.corrections;
+  corrections_squares += o.corrections_squares;
   return *this;
 }
 
@@ -96,6 +122,7 @@ RunStatistics::RunStatistics(int holes, const SpecLimits& spec,
              MakeSet(spec, resolution, false)},
       holes_(static_cast<std::size_t>(holes), MakeSet(spec, resolution, true)),
       counts_(static_cast<std::size_t>(holes)),
+      hole_capability_(static_cast<std::size_t>(holes)),
       converged_after_(static_cast<std::size_t>(max_corrections) + 1, 0),
       frame_position_{MetricStatistics(resolution.position, std::nullopt),
                       MetricStatistics(resolution.position, std::nullopt),
@@ -136,12 +163,20 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
     }
     ++counts.drilled;
     counts.corrections += hole.corrections;
+    counts.corrections_squares += std::int64_t{hole.corrections} * hole.corrections;
     if (hole.state == HoleState::kMaxIterations) {
       ++counts.not_converged;
     } else {
       ++converged_after_[static_cast<std::size_t>(hole.corrections)];
     }
     counts.conforming += spec_.Conforms(hole.compensated);
+    for (int a = 0; a < kCapabilityAxes; ++a) {
+      const double x = CapabilityValue(hole.compensated, a);
+      const double lower = spec_.LowerLimit(a);
+      const double upper = spec_.UpperLimit(a);
+      hole_capability_[i][static_cast<std::size_t>(a)].Add(x, lower, upper);
+      panel_capability_[static_cast<std::size_t>(a)].Add(x, lower, upper);
+    }
     const HoleResidual* stages[kStageCount] = {&hole.open_loop, &hole.apparent, &hole.compensated};
     for (int m = 0; m < kMetricCount; ++m) {
       const Metric metric = static_cast<Metric>(m);
@@ -168,9 +203,17 @@ void RunStatistics::Merge(const RunStatistics& other) {
   for (std::size_t i = 0; i < holes_.size(); ++i) {
     for (int m = 0; m < kMetricCount; ++m) holes_[i][m].Merge(other.holes_[i][m]);
     counts_[i] += other.counts_[i];
+    for (int a = 0; a < kCapabilityAxes; ++a) {
+      hole_capability_[i][static_cast<std::size_t>(a)].Merge(
+          other.hole_capability_[i][static_cast<std::size_t>(a)]);
+    }
   }
   for (std::size_t k = 0; k < converged_after_.size(); ++k)
     converged_after_[k] += other.converged_after_[k];
+  for (int a = 0; a < kCapabilityAxes; ++a) {
+    panel_capability_[static_cast<std::size_t>(a)].Merge(
+        other.panel_capability_[static_cast<std::size_t>(a)]);
+  }
   for (int f = 0; f < 3; ++f) {
     frame_position_[f].Merge(other.frame_position_[f]);
     frame_rotation_[f].Merge(other.frame_rotation_[f]);
@@ -181,6 +224,51 @@ HoleCounts RunStatistics::PanelCounts() const {
   HoleCounts total;
   for (const HoleCounts& c : counts_) total += c;
   return total;
+}
+
+void RunStatistics::AddBlock(const RunStatistics& block) {
+  Merge(block);
+  batches_.Record(block);
+}
+
+void RunStatistics::Clear() {
+  *this = RunStatistics(hole_count(), spec_, resolution_, max_corrections());
+}
+
+void PanelBatches::Record(const RunStatistics& block) {
+  ++blocks;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int s = 0; s < kStageCount; ++s) {
+    for (int m = 0; m < kMetricCount; ++m) {
+      const MetricStatistics& stat = block.Panel(static_cast<Stage>(s), static_cast<Metric>(m));
+      Figures& f = panel[static_cast<std::size_t>(s)][static_cast<std::size_t>(m)];
+      const double n = static_cast<double>(stat.count());
+      f.mean.Add(stat.count() > 0 ? stat.moments().Mean() : nan);
+      for (std::size_t q = 0; q < kPanelQuantiles.size(); ++q) {
+        const double p = kPanelQuantiles[q];
+        const bool enough = std::min(p, 1.0 - p) * n >= kMinTailValuesPerBatch;
+        f.quantiles[q].Add(enough ? stat.Quantile(p) : nan);
+      }
+      if (stat.spec_limit()) {
+        const std::optional<double> pct = stat.ConformancePct();
+        f.conformance_pct.Add(pct ? *pct : nan);
+      }
+    }
+  }
+  const HoleCounts counts = block.PanelCounts();
+  holes_conformance_pct.Add(counts.attempts > 0 ? 100.0 * static_cast<double>(counts.conforming) /
+                                                      static_cast<double>(counts.attempts)
+                                                : nan);
+  for (int a = 0; a < kCapabilityAxes; ++a) {
+    const AxisCapability& c = block.PanelCapability()[static_cast<std::size_t>(a)];
+    const std::int64_t n = c.moments.count();
+    capability_mean[static_cast<std::size_t>(a)].Add(n > 0 ? c.moments.Mean() : nan);
+    capability_ppm[static_cast<std::size_t>(a)].Add(
+        n > 0 ? 1e6 * static_cast<double>(c.below + c.above) / static_cast<double>(n) : nan);
+  }
+  mean_iterations.Add(counts.drilled > 0 ? static_cast<double>(counts.corrections) /
+                                               static_cast<double>(counts.drilled)
+                                         : nan);
 }
 
 }  // namespace posebudget

@@ -11,6 +11,7 @@
 
 #include "simulation/sample_simulator.h"
 #include "statistics/metric_statistics.h"
+#include "statistics/uncertainty.h"
 
 namespace posebudget {
 
@@ -37,11 +38,46 @@ struct SpecLimits {
   std::optional<double> position_normal_mm;  // default: position_mm
   double normality_deg = 0.5;
   std::optional<double> rotation_deg;  // none by default
+  // Per-axis in-plane zone: |along Tag X| <= position_x_mm and |along Tag Y|
+  // <= position_y_mm (both set or neither). Unset: the radial zone
+  // in-plane <= position_mm (true position, zone diameter 2 x position_mm).
+  std::optional<double> position_x_mm;
+  std::optional<double> position_y_mm;
+  // Signed countersink-depth window along the normal (+ = deeper). Unset:
+  // |along the normal| <= the normal position limit.
+  std::optional<double> countersink_min_mm;
+  std::optional<double> countersink_max_mm;
   std::optional<double> Limit(Metric metric) const;
   // A drilled hole conforms when its in-plane position, normality and
-  // along-normal position are all within their limits.
+  // along-normal position are all within their limits (zones as above).
   bool Conforms(const HoleResidual& r) const;
+  // Signed limits of a capability axis (0: Tag X, 1: Tag Y, 2: normal).
+  double LowerLimit(int axis) const;
+  double UpperLimit(int axis) const;
 };
+
+// Process capability of the signed compensated residual along one axis of
+// the hole's Tag frame: exact moments (bias, sd) and exact counts beyond
+// the lower and upper spec limits.
+constexpr int kCapabilityAxes = 3;  // Tag X, Tag Y, normal (countersink depth)
+const char* CapabilityAxisName(int axis);
+double CapabilityValue(const HoleResidual& r, int axis);
+struct AxisCapability {
+  ExactMoments moments;
+  std::int64_t below = 0;
+  std::int64_t above = 0;
+  void Add(double x, double lower, double upper) {
+    moments.Add(x);
+    below += x < lower;
+    above += x > upper;
+  }
+  void Merge(const AxisCapability& o) {
+    moments.Merge(o.moments);
+    below += o.below;
+    above += o.above;
+  }
+};
+using CapabilitySet = std::array<AxisCapability, kCapabilityAxes>;
 
 // Histogram layouts; quantiles are exact to one bin. Per-hole histograms
 // (holes.csv) use bins `hole_bin_factor` times wider and a quarter of the
@@ -61,9 +97,38 @@ struct HoleCounts {
   std::int64_t not_converged = 0;  // out of iterations
   std::int64_t unreachable = 0;
   std::int64_t fit_failed = 0;
-  std::int64_t conforming = 0;   // drilled and within every spec limit
-  std::int64_t corrections = 0;  // summed over drilled holes
+  std::int64_t conforming = 0;           // drilled and within every spec limit
+  std::int64_t corrections = 0;          // summed over drilled holes
+  std::int64_t corrections_squares = 0;  // of the corrections, for their spread
   HoleCounts& operator+=(const HoleCounts& other);
+};
+
+// The quantiles every panel figure carries (summary.csv p50 ... p9973).
+constexpr std::array<double, 4> kPanelQuantiles = {0.50, 0.95, 0.99, 0.9973};
+// A batch gives a quantile only with at least this many of its values on
+// either side of it; fewer and the batch quantile is mostly the batch's
+// extreme, whose spread says little about the pooled quantile's.
+constexpr double kMinTailValuesPerBatch = 5.0;
+
+class RunStatistics;
+
+// The batch record of a run's pooled figures: one estimate per block of
+// consecutive samples (see BatchMeans). Blocks are formed by sample index,
+// so the record does not depend on the thread count.
+struct PanelBatches {
+  struct Figures {
+    BatchMeans mean;
+    std::array<BatchMeans, kPanelQuantiles.size()> quantiles;
+    BatchMeans conformance_pct;
+  };
+  std::array<std::array<Figures, kMetricCount>, kStageCount> panel;
+  BatchMeans holes_conformance_pct;  // hole-samples within every limit
+  BatchMeans mean_iterations;        // corrections per drilled hole
+  // Per capability axis: the signed mean (bias) and the ppm out of spec.
+  std::array<BatchMeans, kCapabilityAxes> capability_mean;
+  std::array<BatchMeans, kCapabilityAxes> capability_ppm;
+  int blocks = 0;
+  void Record(const RunStatistics& block);
 };
 
 class RunStatistics {
@@ -72,7 +137,15 @@ class RunStatistics {
                 int max_corrections);
 
   void Add(std::int64_t sample_index, const SampleResult& sample);
+  // Exact merge of the accumulated statistics (the batch record is left
+  // alone: it belongs to the run's total, see AddBlock).
   void Merge(const RunStatistics& other);
+  // Merges the statistics of one block of consecutive samples and records
+  // its estimates as one batch.
+  void AddBlock(const RunStatistics& block);
+  // Back to no samples, same layout (the batch record too).
+  void Clear();
+  const PanelBatches& batches() const { return batches_; }
 
   std::int64_t samples() const { return samples_; }
   std::int64_t calibration_failures() const { return calibration_failures_; }
@@ -93,6 +166,11 @@ class RunStatistics {
     return holes_[static_cast<std::size_t>(hole)][static_cast<int>(metric)];
   }
   const HoleCounts& Counts(int hole) const { return counts_[static_cast<std::size_t>(hole)]; }
+  // Capability of the compensated residual, of one hole and of the panel.
+  const CapabilitySet& HoleCapability(int hole) const {
+    return hole_capability_[static_cast<std::size_t>(hole)];
+  }
+  const CapabilitySet& PanelCapability() const { return panel_capability_; }
   HoleCounts PanelCounts() const;
   // Drilled holes that converged after k corrections, k = 0..max_corrections.
   const std::vector<std::int64_t>& converged_after() const { return converged_after_; }
@@ -102,6 +180,7 @@ class RunStatistics {
   const MetricStatistics& FramePosition(Frame f) const { return frame_position_[f]; }
   const MetricStatistics& FrameRotation(Frame f) const { return frame_rotation_[f]; }
   int hole_count() const { return static_cast<int>(holes_.size()); }
+  int max_corrections() const { return static_cast<int>(converged_after_.size()) - 1; }
   const SpecLimits& spec() const { return spec_; }
   const HistogramResolution& resolution() const { return resolution_; }
 
@@ -118,9 +197,12 @@ class RunStatistics {
   std::array<MetricSet, kStageCount> panel_;
   std::vector<MetricSet> holes_;
   std::vector<HoleCounts> counts_;
+  std::vector<CapabilitySet> hole_capability_;
+  CapabilitySet panel_capability_;
   std::vector<std::int64_t> converged_after_;
   std::array<MetricStatistics, 3> frame_position_;
   std::array<MetricStatistics, 3> frame_rotation_;
+  PanelBatches batches_;
 };
 
 }  // namespace posebudget

@@ -1,3 +1,3 @@
 target_sources(posebudget_core PRIVATE robot_config.cc piece_configs.cc study.cc reports.cc
-  study_runner.cc variant_runs.cc budget_study.cc layout_study.cc sweep_study.cc
-  histogram_report.cc)
+  study_runner.cc variant_runs.cc budget_study.cc layout_study.cc sweep_study.cc precision.cc
+  capability_report.cc histogram_report.cc)

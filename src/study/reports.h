@@ -9,6 +9,7 @@
 
 #include "io/atomic_files.h"
 #include "io/csv.h"
+#include "simulation/figure_uncertainty.h"
 #include "simulation/monte_carlo.h"
 #include "study/study.h"
 
@@ -26,18 +27,37 @@ void WriteQuantile(CsvWriter& csv, const MetricStatistics& s, double p);
 // n, mean, std, the summary quantiles, max of `s` (empty cells when n = 0).
 void WriteStatisticColumns(CsvWriter& csv, const MetricStatistics& s);
 
+// The column names of a figure with its uncertainty: `name`, `name_u`,
+// `name_ci_lo`, `name_ci_hi`.
+void AddEstimateColumns(std::vector<std::string>* header, const std::string& name);
+// The four cells of `e`. Without full precision the value and the interval
+// are rounded to the decimal of the second significant digit of u (u itself
+// to two significant digits), never finer than `resolution` (> 0: the value
+// is known only to it, e.g. a histogram quantile; 0: exact). A u below
+// `resolution` is not resolved by the statistics: its cells stay empty and
+// "unresolved" is noted. Notes ("column:why") go to `flags`.
+void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
+                   const UncertaintySettings& settings, const std::string& column,
+                   std::vector<std::string>* flags);
+// The flags of a row as one cell ("a:why;b:why"), empty when none.
+void WriteFlags(CsvWriter& csv, const std::vector<std::string>& flags);
+
 // summary.csv, holes.csv, iterations.csv, calibration.csv for `statistics`.
-void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out);
+void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out,
+                     const UncertaintySettings& settings = {});
 void WriteHolesCsv(const Study& study, const RunStatistics& statistics, std::ostream& out);
 void WriteIterationsCsv(const RunStatistics& statistics, std::ostream& out);
-void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out);
+void WriteCalibrationCsv(const RunStatistics& statistics, std::ostream& out,
+                         const UncertaintySettings& settings = {});
 
 // manifest.json: tool, commit, the resolved study and its hash, seed,
 // samples, threads, wall time, rate, the statistics' methods, and `reports`;
-// `run_warnings` join the study's warnings.
+// `run_warnings` join the study's warnings; `sections`: further (key, JSON
+// text) entries, e.g. "precision".
 std::string ManifestJson(const Study& study, const RunSummary& run,
                          const std::vector<std::string>& reports, const RunStatistics* statistics,
-                         const std::vector<std::string>& run_warnings = {});
+                         const std::vector<std::string>& run_warnings = {},
+                         const std::vector<std::pair<std::string, std::string>>& sections = {});
 
 // One line per statistic (stage x metric, calibration frame) that holds
 // values beyond the statistics' exact range: how many, and what that leaves
@@ -76,6 +96,10 @@ class ReportWriter {
   std::ostream& Open(const std::string& name);
   // summary.csv, holes.csv, iterations.csv, calibration.csv and histograms.csv.
   void WriteRunReports(const RunStatistics& statistics);
+  // A further manifest entry (key, JSON text), written by Commit.
+  void AddManifestSection(const std::string& key, const std::string& json) {
+    manifest_sections_.emplace_back(key, json);
+  }
   // Writes manifest.json (listing every file, itself included), then
   // report.html unless disabled, and commits.
   void Commit(const RunSummary& run, const RunStatistics* statistics);
@@ -96,6 +120,7 @@ class ReportWriter {
   std::vector<std::string> warnings_;
   AtomicDirectory files_;
   bool write_html_ = true;  // the HTML report hook
+  std::vector<std::pair<std::string, std::string>> manifest_sections_;
 };
 
 }  // namespace posebudget

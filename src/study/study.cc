@@ -336,6 +336,16 @@ Study ReadStudy(const StudyTree& source) {
       // The Sobol estimators take variances over the base samples.
       s.Fail("samples", "a budget study needs at least 2 samples");
     }
+    const ConfigNode* spec = top.Node("spec");
+    s.ReadOptionalMap("precision", [&](const ConfigReader& p) {
+      study.precision = ReadPrecision(p, study.samples, spec && spec->Find("rotation_deg"));
+      if (study.type != StudyType::kMonteCarlo) {
+        s.Fail("precision",
+               "running to a precision is implemented for monte_carlo studies; "
+               "this study is " +
+                   type);
+      }
+    });
     study.seed = s.Unsigned64("seed", 1);
     const std::string problem = ReportFolderNameProblem(study.name);
     if (!problem.empty()) s.Fail("name", problem + " (the name is the report folder's)");
@@ -391,6 +401,23 @@ Study ReadStudy(const StudyTree& source) {
         s.Number("position_normal_mm", study.spec.position_mm, GreaterThan(0));
     study.spec.normality_deg = s.Number("normality_deg", 0.5, GreaterThan(0));
     if (s.Has("rotation_deg")) study.spec.rotation_deg = s.Number("rotation_deg", GreaterThan(0));
+    // Per-axis in-plane zone (replaces the radial one in the all-limits
+    // conformance and sets the capability limits along Tag X / Y).
+    if (s.Has("position_x_mm") != s.Has("position_y_mm")) {
+      s.Fail(s.Has("position_x_mm") ? "position_x_mm" : "position_y_mm",
+             "a per-axis zone needs both position_x_mm and position_y_mm");
+    }
+    if (s.Has("position_x_mm")) {
+      study.spec.position_x_mm = s.Number("position_x_mm", GreaterThan(0));
+      study.spec.position_y_mm = s.Number("position_y_mm", GreaterThan(0));
+    }
+    s.ReadOptionalMap("countersink_depth_mm", [&](const ConfigReader& w) {
+      study.spec.countersink_min_mm = w.Number("min");
+      study.spec.countersink_max_mm = w.Number("max");
+      if (!(*study.spec.countersink_min_mm < *study.spec.countersink_max_mm)) {
+        w.Fail("max", "must be greater than min");
+      }
+    });
   });
   section("statistics", [&](const ConfigReader& s) {
     HistogramResolution& r = study.resolution;
@@ -401,6 +428,8 @@ Study ReadStudy(const StudyTree& source) {
     r.position.octave_bins = r.angle.octave_bins =
         static_cast<int>(s.Integer("octave_bins", 256, InRange(4, 4096)));
     r.hole_bin_factor = static_cast<int>(s.Integer("hole_bin_factor", 10, InRange(1, 1000)));
+    study.uncertainty.confidence = s.Number("confidence", 0.95, InRange(0.5, 0.9999));
+    study.uncertainty.full_precision = s.Boolean("full_precision", false);
     for (const auto& [key, layout] :
          {std::pair<const char*, HistogramLayout*>{"position", &r.position}, {"angle", &r.angle}}) {
       if (layout->fine_range / layout->bin_width > 2e6) {
@@ -438,15 +467,17 @@ Study ReadStudy(const StudyTree& source) {
   const std::string problem = study.errors.Validate();
   if (!problem.empty()) throw InputError(path + ": errors." + problem);
   const std::int64_t holes = static_cast<std::int64_t>(study.cell.workpiece.drill_holes.size());
+  const std::int64_t most_samples =
+      study.precision.enabled() ? study.precision.max_samples : study.samples;
   // Histogram bins count in 32 bits and the panel histograms see every hole
   // of every sample.
-  if (study.samples * std::max<std::int64_t>(holes, 1) > std::int64_t{4294967295}) {
-    throw InputError(path + ": study.samples: " + std::to_string(study.samples) + " samples x " +
+  if (most_samples * std::max<std::int64_t>(holes, 1) > std::int64_t{4294967295}) {
+    throw InputError(path + ": study.samples: " + std::to_string(most_samples) + " samples x " +
                      std::to_string(holes) + " holes exceeds the 2^32 - 1 values a histogram bin " +
                      "can count; split the run");
   }
-  if (study.samples * holes > ExactMoments::kMaxCount) {
-    throw InputError(path + ": study.samples: " + std::to_string(study.samples) + " samples x " +
+  if (most_samples * holes > ExactMoments::kMaxCount) {
+    throw InputError(path + ": study.samples: " + std::to_string(most_samples) + " samples x " +
                      std::to_string(holes) + " holes exceeds the statistics' capacity of " +
                      std::to_string(ExactMoments::kMaxCount) + " values");
   }
