@@ -17,6 +17,15 @@ RADIUS_MM = 1200.0
 STRINGERS_X_MM = [-300.0, -150.0, 0.0, 150.0, 300.0]
 SPAN_Y_MM = [-500.0 + 100.0 * k for k in range(11)]
 REFERENCE_MM = [(-400.0, -560.0), (400.0, -560.0), (400.0, 560.0), (-400.0, 560.0)]
+# Trim strips along the panel's edges, where reference holes may go: (u, v)
+# boxes in the surface coordinates (u = arc length from the crown towards +x,
+# v = span position), outside the drilled area.
+ZONES_UV_MM = [
+    ("leading_edge_trim", (380.0, -590.0), (455.0, 590.0)),
+    ("trailing_edge_trim", (-455.0, -590.0), (-380.0, 590.0)),
+    ("root_trim", (-455.0, -590.0), (455.0, -540.0)),
+    ("tip_trim", (-455.0, 540.0), (455.0, 590.0)),
+]
 
 
 def surface(x, y):
@@ -50,6 +59,19 @@ for s, x in enumerate(STRINGERS_X_MM):
         lines.append(
             f"  - {{id: S{s + 1}-{k + 1:02d}, position_mm: {fmt(p)}, normal: {fmt(z_axis)}, x_axis: [0, -1, 0]}}"
         )
+lines += [
+    "# The skin as a surface, for placing reference holes (type: layout_optimisation):",
+    "# u = arc length (mm) around the axis from the crown (reference_direction), positive",
+    "# towards +x (axis_direction x reference_direction); v = span position along the axis.",
+    "surface:",
+    f"  cylinder: {{axis_point_mm: [0, 0, {-RADIUS_MM:.0f}], axis_direction: [0, 1, 0], radius_mm: {RADIUS_MM:.0f}, reference_direction: [0, 0, 1]}}",
+    "  keep_out: {drill_hole_mm: 50, reference_hole_mm: 100}",
+    "  zones:",
+]
+for name, (u0, v0), (u1, v1) in ZONES_UV_MM:
+    lines.append(
+        f"    - {{name: {name}, polygon_uv_mm: [[{u0:.0f}, {v0:.0f}], [{u1:.0f}, {v0:.0f}], [{u1:.0f}, {v1:.0f}], [{u0:.0f}, {v1:.0f}]]}}"
+    )
 path = pathlib.Path(__file__).resolve().parent.parent / "configs" / "workpieces" / "wing_panel.yaml"
 path.write_text("\n".join(lines) + "\n")
 print(f"wrote {path}")

@@ -20,7 +20,7 @@ target_link_libraries(posebudget_core
   PRIVATE posebudget_warnings Ceres::ceres yaml-cpp OpenMP::OpenMP_CXX ${NLOPT_CXX_LIBRARY})
 
 foreach(stage geometry random metrology robot calibration compensation simulation
-              statistics study io)
+              statistics optimisation study io)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

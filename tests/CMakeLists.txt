@@ -25,7 +25,7 @@ function(posebudget_test stage)
 endfunction()
 
 foreach(stage geometry random metrology robot calibration compensation simulation
-              statistics study io cli)
+              statistics optimisation study io cli)
   posebudget_test(${stage})
 endforeach()
 

@@ -66,3 +66,14 @@ drill_holes:
   - {id: S5-09, position_mm: [300, 300, -38.105], normal: [-0.25, 0, -0.9682], x_axis: [0, -1, 0]}
   - {id: S5-10, position_mm: [300, 400, -38.105], normal: [-0.25, 0, -0.9682], x_axis: [0, -1, 0]}
   - {id: S5-11, position_mm: [300, 500, -38.105], normal: [-0.25, 0, -0.9682], x_axis: [0, -1, 0]}
+# The skin as a surface, for placing reference holes (type: layout_optimisation):
+# u = arc length (mm) around the axis from the crown (reference_direction), positive
+# towards +x (axis_direction x reference_direction); v = span position along the axis.
+surface:
+  cylinder: {axis_point_mm: [0, 0, -1200], axis_direction: [0, 1, 0], radius_mm: 1200, reference_direction: [0, 0, 1]}
+  keep_out: {drill_hole_mm: 50, reference_hole_mm: 100}
+  zones:
+    - {name: leading_edge_trim, polygon_uv_mm: [[380, -590], [455, -590], [455, 590], [380, 590]]}
+    - {name: trailing_edge_trim, polygon_uv_mm: [[-455, -590], [-380, -590], [-380, 590], [-455, 590]]}
+    - {name: root_trim, polygon_uv_mm: [[-455, -590], [455, -590], [455, -540], [-455, -540]]}
+    - {name: tip_trim, polygon_uv_mm: [[-455, 540], [455, 540], [455, 590], [-455, 590]]}

@@ -22,52 +22,11 @@ bool Usable(const std::vector<ReferenceHole>& holes) {
   return FitRigid(points, points).report.ok();
 }
 
-bool On(const Study& study, ErrorSource s) { return study.sources[static_cast<int>(s)]; }
-
 // The study's metrics, per hole and sample: what paired differences need.
 std::vector<HoleValue> MetricValues(const Study& study) {
   std::vector<HoleValue> values;
   for (const Metric m : study.layouts.metrics) values.push_back(CompensatedMetric(m));
   return values;
-}
-
-// What each layout's own run collects: the metrics, then the
-// workpiece-frame error at each hole (3-D and in-plane) for the closed-form
-// comparison.
-std::vector<HoleValue> LayoutValues(const Study& study) {
-  std::vector<HoleValue> values = MetricValues(study);
-  values.push_back([](const HoleOutcome& h) { return h.workpiece_frame_error.position_3d_mm; });
-  values.push_back(
-      [](const HoleOutcome& h) { return h.workpiece_frame_error.position_inplane_mm; });
-  return values;
-}
-
-double RootMeanSquare(const std::vector<double>& values, int holes, int hole) {
-  double sum = 0.0;
-  std::int64_t n = 0;
-  for (std::size_t i = static_cast<std::size_t>(hole); i < values.size();
-       i += static_cast<std::size_t>(holes)) {
-    if (std::isnan(values[i])) continue;
-    sum += values[i] * values[i];
-    ++n;
-  }
-  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
-}
-
-struct LayoutRun {
-  CellDesign cell;
-  VariantResult result;
-};
-
-LayoutRun RunLayout(const Study& study, const InverseKinematics& ik,
-                    const std::vector<ReferenceHole>& holes, const std::vector<HoleValue>& values,
-                    StudyProgress& progress) {
-  CellDesign cell = study.cell;
-  cell.workpiece.reference_holes = holes;
-  Variant variant = StudyVariant(study);
-  variant.cell = &cell;
-  VariantResult result = RunVariant(study, variant, ik, study.samples, values, progress);
-  return LayoutRun{std::move(cell), std::move(result)};
 }
 
 void OptionalCell(CsvWriter& csv, const std::optional<double>& v) {
@@ -79,36 +38,6 @@ void OptionalCell(CsvWriter& csv, const std::optional<double>& v) {
 }
 
 }  // namespace
-
-std::vector<Mat3> PredictedWorkpieceFrameCovariance(const Study& study,
-                                                    const std::vector<ReferenceHole>& layout) {
-  const Mat3 r = study.cell.w_T_o.linear();
-  const double ref_sd = On(study, ErrorSource::kReferenceHoles)
-                            ? study.errors.reference_hole_mm.ComponentStandardDeviation(2)
-                            : 0.0;
-  const double adapter_sd = On(study, ErrorSource::kFitting)
-                                ? study.errors.hole_adapter_mm.ComponentStandardDeviation(3)
-                                : 0.0;
-  const TrackerStation& station =
-      study.cell.stations[static_cast<std::size_t>(study.cell.plan.workpiece_station)];
-  const Tracker tracker(station.w_T_l,
-                        On(study, ErrorSource::kTracker) ? study.errors.tracker : TrackerNoise{});
-  PointSet design(3, static_cast<Eigen::Index>(layout.size()));
-  std::vector<Mat3> point_covariances;
-  for (std::size_t i = 0; i < layout.size(); ++i) {
-    design.col(static_cast<Eigen::Index>(i)) = layout[i].position_mm;
-    const Vec3 n = r * layout[i].normal;
-    point_covariances.push_back(ref_sd * ref_sd * (Mat3::Identity() - n * n.transpose()) +
-                                adapter_sd * adapter_sd * Mat3::Identity() +
-                                tracker.WorldCovariance(study.cell.w_T_o * layout[i].position_mm));
-  }
-  std::vector<Mat3> covariances;
-  for (const DrillHole& hole : study.cell.workpiece.drill_holes) {
-    covariances.push_back(
-        RigidFitPointCovariance(design, r, point_covariances, hole.o_T_h.translation()));
-  }
-  return covariances;
-}
 
 std::int64_t LayoutSamples(const Study& study) {
   std::int64_t runs = 0;
@@ -131,7 +60,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
 
   std::vector<LayoutRun> runs;
   for (const LayoutVariant& layout : settings.layouts) {
-    runs.push_back(RunLayout(study, ik, layout.holes, LayoutValues(study), progress));
+    runs.push_back(RunLayout(study, ik, layout.holes, LayoutRunValues(settings.metrics), progress));
   }
 
   StudyOutcome outcome;
@@ -192,19 +121,14 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
         csv.Number(counts.attempts > 0 ? 100.0 * counts.conforming / counts.attempts : 0.0);
         // Paired against the first layout: per (sample, hole) for the p95,
         // bootstrapped by whole samples; per-sample panel means for the mean.
-        const std::vector<double>& x = runs[0].result.values[m];
-        const std::vector<double>& y = runs[l].result.values[m];
-        const QuantileDifference p95 =
-            PairedQuantileDifference(x, y, 0.95, resamples, lo_hi, study.seed, holes);
+        const LayoutDifference d =
+            CompareLayouts(runs[0].result.values[m], runs[l].result.values[m], holes, resamples,
+                           lo_hi, study.seed);
+        const QuantileDifference& p95 = d.p95;
         p95_differences[l].push_back(p95);
         csv.Number(p95.estimate).Number(p95.ci_lo).Number(p95.ci_hi);
         csv.Number(p95.unpaired_ci_lo).Number(p95.unpaired_ci_hi);
-        PairedDifference mean_difference;
-        const std::vector<double> mx = SampleMeans(x, holes), my = SampleMeans(y, holes);
-        for (std::size_t i = 0; i < mx.size(); ++i) {
-          if (!std::isnan(mx[i]) && !std::isnan(my[i])) mean_difference.Add(mx[i], my[i]);
-        }
-        const PairedComparison c = mean_difference.Compare(lo_hi);
+        const PairedComparison& c = d.mean;
         csv.Number(c.paired.estimate).Number(c.paired.ci_lo).Number(c.paired.ci_hi);
         csv.Number(c.unpaired.ci_lo).Number(c.unpaired.ci_hi);
         csv.EndRow();
@@ -214,40 +138,10 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   // layout_holes.csv
   {
     CsvWriter csv(holes_csv);
-    std::vector<std::string> header = {"layout", "hole_id", "x_mm", "y_mm", "z_mm"};
-    for (const Metric m : settings.metrics) {
-      header.push_back(std::string(MetricName(m)) + "_p95_" + MetricUnit(m));
-    }
-    for (const char* c :
-         {"frame_error_rms_mc_mm", "frame_error_rms_predicted_mm", "frame_error_inplane_rms_mc_mm",
-          "frame_error_inplane_rms_predicted_mm"}) {
-      header.push_back(c);
-    }
-    csv.Header(header);
+    WriteLayoutHolesHeader(csv, settings.metrics);
     for (std::size_t l = 0; l < runs.size(); ++l) {
-      const std::vector<Mat3> predicted =
-          PredictedWorkpieceFrameCovariance(study, settings.layouts[l].holes);
-      const Mat3 r = study.cell.w_T_o.linear();
-      for (int h = 0; h < holes; ++h) {
-        const DrillHole& hole = study.cell.workpiece.drill_holes[static_cast<std::size_t>(h)];
-        const Vec3 p = hole.o_T_h.translation();
-        csv.Text(settings.layouts[l].name).Text(hole.id).Number(p.x()).Number(p.y()).Number(p.z());
-        for (const Metric m : settings.metrics) {
-          const MetricStatistics& s = runs[l].result.statistics.Hole(h, m);
-          if (s.count() > 0) {
-            WriteQuantile(csv, s, 0.95);
-          } else {
-            csv.Empty();
-          }
-        }
-        const Vec3 n = r * hole.o_T_h.linear().col(2);
-        const Mat3& cov = predicted[static_cast<std::size_t>(h)];
-        csv.Number(RootMeanSquare(runs[l].result.values[metrics], holes, h));
-        csv.Number(std::sqrt(std::max(0.0, cov.trace())));
-        csv.Number(RootMeanSquare(runs[l].result.values[metrics + 1], holes, h));
-        csv.Number(std::sqrt(std::max(0.0, cov.trace() - n.dot(cov * n))));
-        csv.EndRow();
-      }
+      WriteLayoutHolesRows(csv, study, settings.layouts[l].name, settings.layouts[l].holes,
+                           runs[l].result, settings.metrics);
     }
   }
   // leave_one_out.csv and sensitivity.csv: the effect on panel p95.

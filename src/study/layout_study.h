@@ -12,18 +12,9 @@
 #include <vector>
 
 #include "geometry/types.h"
-#include "study/variant_runs.h"
+#include "study/layout_runs.h"
 
 namespace posebudget {
-
-// First-order covariance (world frame) of the estimated workpiece frame at
-// each drill hole, from the layout's reference-hole errors as the study
-// sets them: manufacturing (tangent plane), adapter centring, tracker noise
-// at each hole from the workpiece station. Station-transfer, ERS and
-// temperature errors are not in it (they shift every measurement alike or
-// are not linear-Gaussian), which is where the Monte Carlo may differ.
-std::vector<Mat3> PredictedWorkpieceFrameCovariance(const Study& study,
-                                                    const std::vector<ReferenceHole>& layout);
 
 // Samples the layout study simulates in all.
 std::int64_t LayoutSamples(const Study& study);

@@ -215,6 +215,107 @@ WorkpieceDesign ReadWorkpiece(const ConfigReader& r) {
   return w;
 }
 
+std::vector<Vec2> ReadUvList(const ConfigReader& r, const std::string& key) {
+  const ConfigNode& list = r.Required(key);
+  if (list.kind != ConfigNode::Kind::kSequence) r.Fail(key, "expected a list of [u, v] points");
+  std::vector<Vec2> points;
+  for (std::size_t i = 0; i < list.items.size(); ++i) {
+    ConfigNode holder = ConfigNode::Map();
+    holder.Set("uv", list.items[i]);
+    const ConfigReader item(holder, r.KeyPath(key) + "[" + std::to_string(i) + "]");
+    const std::vector<double> uv = item.Numbers("uv", 2);
+    points.emplace_back(uv[0], uv[1]);
+  }
+  if (r.resolved()) r.resolved()->Set(key, list);
+  return points;
+}
+
+std::optional<WorkpieceSurface> ReadWorkpieceSurface(const ConfigReader& workpiece,
+                                                     const WorkpieceDesign& design) {
+  std::optional<WorkpieceSurface> surface;
+  workpiece.ReadOptionalMap("surface", [&](const ConfigReader& s) {
+    const bool cylinder = s.Has("cylinder"), plane = s.Has("plane");
+    if (cylinder == plane) s.Fail("", "expected exactly one of 'cylinder' or 'plane'");
+    if (cylinder) {
+      s.ReadMap("cylinder", [&](const ConfigReader& c) {
+        const Vec3 point = ReadPoint(c, "axis_point_mm");
+        const Vec3 axis = ReadDirection(c, "axis_direction");
+        const double radius = c.Number("radius_mm", GreaterThan(0));
+        const Vec3 reference = ReadDirection(c, "reference_direction");
+        if (axis.cross(reference).norm() < 1e-3) {
+          c.Fail("reference_direction", "must not be parallel to the axis");
+        }
+        const std::string normal =
+            c.Choice("normal", {"away_from_axis", "towards_axis"}, "away_from_axis");
+        surface =
+            WorkpieceSurface::Cylinder(point, axis, radius, reference, normal == "towards_axis");
+      });
+    } else {
+      s.ReadMap("plane", [&](const ConfigReader& p) {
+        const Vec3 origin = ReadPoint(p, "origin_mm");
+        const Vec3 u = ReadDirection(p, "u_axis");
+        const Vec3 v = ReadDirection(p, "v_axis");
+        if (u.cross(v).norm() < 1e-3) p.Fail("v_axis", "must not be parallel to u_axis");
+        surface = WorkpieceSurface::Plane(origin, u, v);
+      });
+    }
+    s.ReadOptionalMap("keep_out", [&](const ConfigReader& k) {
+      surface->keep_out.drill_hole_mm = k.Number("drill_hole_mm", 0.0, AtLeast(0));
+      surface->keep_out.reference_hole_mm = k.Number("reference_hole_mm", 0.0, AtLeast(0));
+    });
+    std::map<std::string, int> names;
+    if (s.Has("zones"))
+      s.ForEachMap("zones", [&](const ConfigReader& z, int index) {
+        SurfaceZone zone;
+        zone.name = z.String("name");
+        if (!names.emplace(zone.name, index).second) z.Fail("name", "duplicate zone name");
+        const std::string what = "zone '" + zone.name + "'";
+        zone.polygon_uv_mm = ReadUvList(z, "polygon_uv_mm");
+        if (zone.polygon_uv_mm.size() < 3 || PolygonArea(zone.polygon_uv_mm) < 1e-6) {
+          z.Fail("polygon_uv_mm", what + " is empty: its polygon needs at least 3 vertices " +
+                                      "enclosing a non-zero area");
+        }
+        if (PolygonSelfIntersects(zone.polygon_uv_mm)) {
+          z.Fail("polygon_uv_mm", what + ": the polygon's edges cross each other");
+        }
+        for (const Vec2& p : zone.polygon_uv_mm) {
+          if (std::abs(p.x()) >= surface->MaxAbsU()) {
+            z.Fail("polygon_uv_mm", what + ": u must lie within (-pi R, pi R) on the cylinder");
+          }
+        }
+        // Infeasible: no point of the zone clears every drill hole. Checked on
+        // a 201 x 201 grid over the zone's box.
+        Vec2 lo = zone.polygon_uv_mm[0], hi = lo;
+        for (const Vec2& p : zone.polygon_uv_mm) {
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+        bool feasible = false;
+        for (int i = 0; i <= 200 && !feasible; ++i) {
+          for (int j = 0; j <= 200 && !feasible; ++j) {
+            const Vec2 uv(lo.x() + (hi.x() - lo.x()) * i / 200.0,
+                          lo.y() + (hi.y() - lo.y()) * j / 200.0);
+            if (PolygonSignedDistance(zone.polygon_uv_mm, uv) > 0.0) continue;
+            const Vec3 p = surface->Point(uv);
+            bool clear = true;
+            for (const DrillHole& h : design.drill_holes) {
+              clear =
+                  clear && (h.o_T_h.translation() - p).norm() >= surface->keep_out.drill_hole_mm;
+            }
+            feasible = clear;
+          }
+        }
+        if (!feasible) {
+          z.Fail("polygon_uv_mm", what + " is infeasible: no point of it is " +
+                                      FormatNumber(surface->keep_out.drill_hole_mm) +
+                                      " mm (keep_out.drill_hole_mm) clear of every drill hole");
+        }
+        surface->zones.push_back(zone);
+      });
+  });
+  return surface;
+}
+
 void ReadCellLayout(const ConfigReader& r, CellDesign* cell) {
   cell->name = r.String("name");
   std::vector<Vec3> ers;

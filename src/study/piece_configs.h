@@ -3,11 +3,13 @@
 // ConfigError (file:line:column, key path, what was expected).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "compensation/compensation_loop.h"
 #include "io/config_tree.h"
 #include "metrology/tracker.h"
+#include "optimisation/workpiece_surface.h"
 #include "random/distribution.h"
 #include "simulation/cell_design.h"
 #include "simulation/error_model.h"
@@ -44,6 +46,13 @@ WorkpieceDesign ReadWorkpiece(const ConfigReader& reader);
 void ValidateReferenceHoles(const ConfigReader& reader, const std::string& key,
                             const std::vector<ReferenceHole>& holes);
 std::vector<ReferenceHole> ReadReferenceHoles(const ConfigReader& reader, const std::string& key);
+// The workpiece piece's optional `surface` (cylinder or plane, keep-outs,
+// allowed zones). Rejects an empty zone (no area), a self-crossing one, and
+// an infeasible one (no point clear of every drill hole), naming it.
+std::optional<WorkpieceSurface> ReadWorkpieceSurface(const ConfigReader& workpiece,
+                                                     const WorkpieceDesign& design);
+// A list of [u, v] points (mm).
+std::vector<Vec2> ReadUvList(const ConfigReader& reader, const std::string& key);
 
 // Fills everything in `cell` but the robot, end effector and workpiece.
 void ReadCellLayout(const ConfigReader& reader, CellDesign* cell);

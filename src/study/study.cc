@@ -15,7 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kStudyTypes = {"monte_carlo", "budget", "layouts", "sweep"};
+const std::vector<std::string> kStudyTypes = {"monte_carlo", "budget", "layouts", "sweep",
+                                              "layout_optimisation"};
 const char* const kPieces[] = {"robot", "tracker", "end_effector", "workpiece", "cell", "errors"};
 
 // A piece is a path (relative to the file naming it), a map with `file` and
@@ -95,8 +96,6 @@ StudyTree LoadStudyTree(const std::string& path) {
   return source;
 }
 
-namespace {
-
 std::vector<Metric> ReadMetrics(const ConfigReader& r, const std::string& key,
                                 const std::vector<Metric>& fallback) {
   std::vector<std::string> names;
@@ -125,6 +124,8 @@ std::vector<Metric> ReadMetrics(const ConfigReader& r, const std::string& key,
   if (r.resolved()) r.resolved()->Set(key, resolved_list);
   return metrics;
 }
+
+namespace {
 
 const std::vector<Metric> kDefaultBudgetMetrics = {Metric::kPosition3d, Metric::kPositionInplane,
                                                    Metric::kPositionNormal, Metric::kNormality};
@@ -297,7 +298,10 @@ Study ReadStudy(const StudyTree& source) {
   piece("tracker", [&](const ConfigReader& r) { tracker = ReadTrackerClass(r); });
   piece("end_effector",
         [&](const ConfigReader& r) { study.cell.end_effector = ReadEndEffector(r); });
-  piece("workpiece", [&](const ConfigReader& r) { study.cell.workpiece = ReadWorkpiece(r); });
+  piece("workpiece", [&](const ConfigReader& r) {
+    study.cell.workpiece = ReadWorkpiece(r);
+    study.workpiece_surface = ReadWorkpieceSurface(r, study.cell.workpiece);
+  });
   piece("cell", [&](const ConfigReader& r) {
     ReadCellLayout(r, &study.cell);
     CheckPlanAgainstEndEffector(r, study.cell);
@@ -346,8 +350,8 @@ Study ReadStudy(const StudyTree& source) {
     }
   });
   // The section of the study's type (and only that one).
-  const char* const type_sections[] = {"budget", "layouts", "sweep"};
-  for (int t = 0; t < 3; ++t) {
+  const char* const type_sections[] = {"budget", "layouts", "sweep", "layout_optimisation"};
+  for (int t = 0; t < 4; ++t) {
     const bool wanted = static_cast<int>(study.type) == t + 1;
     if (!wanted) {
       if (top.Node(type_sections[t])) {
@@ -365,6 +369,9 @@ Study ReadStudy(const StudyTree& source) {
         ReadLayouts(r, study.cell.workpiece, &study.layouts);
       }
       if (study.type == StudyType::kSweep) ReadSweep(r, source.tree, &study.sweep);
+      if (study.type == StudyType::kLayoutOptimisation) {
+        ReadLayoutOptimisation(r, study, &study.layout_optimisation);
+      }
     });
   }
   top.Finish();

@@ -12,10 +12,11 @@
 #include "simulation/cell_design.h"
 #include "simulation/error_model.h"
 #include "simulation/run_statistics.h"
+#include "study/layout_optimisation_settings.h"
 
 namespace posebudget {
 
-enum class StudyType { kMonteCarlo, kBudget, kLayouts, kSweep };
+enum class StudyType { kMonteCarlo, kBudget, kLayouts, kSweep, kLayoutOptimisation };
 const char* StudyTypeName(StudyType type);
 
 // The study file with its pieces loaded and merged in (each piece key holds
@@ -90,6 +91,9 @@ struct Study {
   BudgetSettings budget;
   LayoutSettings layouts;
   SweepSettings sweep;
+  LayoutOptimisationSettings layout_optimisation;
+  // The workpiece piece's optional surface model (candidate positions).
+  std::optional<WorkpieceSurface> workpiece_surface;
 
   // Holes the nominal robot cannot reach through the nominal frames (they
   // are simulated and reported as unreachable).
@@ -100,6 +104,10 @@ struct Study {
   // What it was read from, for variants.
   StudyTree source;
 };
+
+// A list of metric names at `key` (`fallback` when absent).
+std::vector<Metric> ReadMetrics(const ConfigReader& reader, const std::string& key,
+                                const std::vector<Metric>& fallback);
 
 // Loads the study file and its pieces. Throws ConfigError (exit 2).
 StudyTree LoadStudyTree(const std::string& path);

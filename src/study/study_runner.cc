@@ -5,6 +5,7 @@
 #include "io/number_format.h"
 #include "simulation/monte_carlo.h"
 #include "study/budget_study.h"
+#include "study/layout_optimisation_study.h"
 #include "study/layout_study.h"
 #include "study/reports.h"
 #include "study/sweep_study.h"
@@ -84,6 +85,7 @@ std::int64_t TotalSamples(const Study& study) {
   if (study.type == StudyType::kBudget) return BudgetSamples(study);
   if (study.type == StudyType::kLayouts) return LayoutSamples(study);
   if (study.type == StudyType::kSweep) return SweepSamples(study);
+  if (study.type == StudyType::kLayoutOptimisation) return LayoutOptimisationSamples(study);
   return study.samples;
 }
 
@@ -97,6 +99,8 @@ StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options) {
       return RunLayoutStudy(study, options);
     case StudyType::kSweep:
       return RunSweepStudy(study, options);
+    case StudyType::kLayoutOptimisation:
+      return RunLayoutOptimisationStudy(study, options);
   }
   throw std::logic_error("unknown study type");
 }

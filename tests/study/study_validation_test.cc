@@ -96,8 +96,8 @@ TEST_F(StudyValidationTest, WrongTypesAndChoices) {
   ExpectRejected(bad_samples,
                  {"study.yaml:3:12: study.samples: expected an integer >= 1, got 'abc'"});
   ExpectRejected(Study("  type: montecarlo\n"),
-                 {"study.type: expected one of monte_carlo, budget, layouts, sweep, got "
-                  "'montecarlo' (did you mean 'monte_carlo'?)"});
+                 {"study.type: expected one of monte_carlo, budget, layouts, sweep, "
+                  "layout_optimisation, got 'montecarlo' (did you mean 'monte_carlo'?)"});
   ExpectRejected(Study("", "compensation: {max_iterations: 2.5}\n"),
                  {"compensation.max_iterations: expected an integer in [0, 15], got '2.5'"});
 }

@@ -1,0 +1,422 @@
+#include "optimisation/layout_search.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <stdexcept>
+
+#include "random/random_stream.h"
+
+namespace posebudget {
+namespace {
+
+std::string HoleId(int i) { return "R" + std::to_string(i + 1); }
+
+// The continuous problem as NLopt sees it: x = [u1, v1, ..., uk, vk].
+struct ContinuousProblem {
+  const LayoutObjective* objective = nullptr;
+  const WorkpieceSurface* surface = nullptr;
+  const std::vector<SurfaceZone>* zones = nullptr;
+  PointSet drill_holes;
+  int k = 0;
+  std::int64_t evaluations = 0;
+  std::vector<Vec3> positions, normals;
+
+  void Map(const double* x) {
+    for (int i = 0; i < k; ++i) {
+      const Vec2 uv(x[2 * i], x[2 * i + 1]);
+      positions[static_cast<std::size_t>(i)] = surface->Point(uv);
+      normals[static_cast<std::size_t>(i)] = surface->Normal(uv);
+    }
+  }
+  int ConstraintCount() const { return 2 * k + k * (k - 1) / 2; }
+  // Zone i, keep-out from drill holes i, then spacing of each pair: <= 0.
+  void Constraints(const double* x, double* g) {
+    Map(x);
+    int c = 0;
+    for (int i = 0; i < k; ++i) {
+      const Vec2 uv(x[2 * i], x[2 * i + 1]);
+      double d = std::numeric_limits<double>::infinity();
+      for (const SurfaceZone& z : *zones)
+        d = std::min(d, PolygonSignedDistance(z.polygon_uv_mm, uv));
+      g[c++] = d;
+    }
+    for (int i = 0; i < k; ++i) {
+      const double nearest = (drill_holes.colwise() - positions[static_cast<std::size_t>(i)])
+                                 .colwise()
+                                 .norm()
+                                 .minCoeff();
+      g[c++] = surface->keep_out.drill_hole_mm - nearest;
+    }
+    for (int i = 0; i < k; ++i) {
+      for (int j = i + 1; j < k; ++j) {
+        g[c++] = surface->keep_out.reference_hole_mm -
+                 (positions[static_cast<std::size_t>(i)] - positions[static_cast<std::size_t>(j)])
+                     .norm();
+      }
+    }
+  }
+};
+
+double ObjectiveThunk(unsigned, const double* x, double*, void* data) {
+  auto* p = static_cast<ContinuousProblem*>(data);
+  p->Map(x);
+  ++p->evaluations;
+  return p->objective->Evaluate(p->positions, p->normals);
+}
+
+void ConstraintThunk(unsigned, double* result, unsigned, const double* x, double*, void* data) {
+  static_cast<ContinuousProblem*>(data)->Constraints(x, result);
+}
+
+// The min-max objective in epigraph form, for the local search: minimise t
+// over [x, t] subject to RMS_h(x) <= t at every drill hole. The worst hole's
+// RMS has kinks where the worst hole changes, which stall a
+// derivative-free local method; the epigraph's objective and constraints
+// are smooth, and its optimum is the min-max layout.
+double EpigraphObjectiveThunk(unsigned n, const double* x, double*, void*) { return x[n - 1]; }
+
+void EpigraphConstraintThunk(unsigned, double* result, unsigned n, const double* x, double*,
+                             void* data) {
+  auto* p = static_cast<ContinuousProblem*>(data);
+  p->Constraints(x, result);
+  ++p->evaluations;
+  double* rms = result + p->ConstraintCount();
+  const int holes = p->objective->hole_count();
+  if (!p->objective->HoleRms(p->positions, p->normals, rms)) {
+    for (int h = 0; h < holes; ++h) rms[h] = kDegenerateLayoutObjective;
+  }
+  for (int h = 0; h < holes; ++h) rms[h] -= x[n - 1];
+}
+
+// Runs `opt` from x, mapping NLopt's exceptions to a status.
+nlopt::result Optimise(nlopt::opt& opt, std::vector<double>& x, double* value, std::string* error) {
+  try {
+    return opt.optimize(x, *value);
+  } catch (const nlopt::roundoff_limited&) {
+    return nlopt::ROUNDOFF_LIMITED;
+  } catch (const nlopt::forced_stop&) {
+    return nlopt::FORCED_STOP;
+  } catch (const std::invalid_argument& e) {
+    throw std::logic_error(std::string("NLopt rejected the layout problem: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    return nlopt::OUT_OF_MEMORY;
+  } catch (const std::runtime_error& e) {
+    *error = e.what();
+    return nlopt::FAILURE;
+  }
+}
+
+void SortAndDeduplicate(std::vector<FoundLayout>* layouts) {
+  std::stable_sort(layouts->begin(), layouts->end(),
+                   [](const FoundLayout& a, const FoundLayout& b) {
+                     if (a.feasible != b.feasible) return a.feasible;
+                     if (a.objective_mm != b.objective_mm) return a.objective_mm < b.objective_mm;
+                     return a.start < b.start;
+                   });
+  std::vector<FoundLayout> distinct;
+  for (FoundLayout& l : *layouts) {
+    bool seen = false;
+    for (const FoundLayout& d : distinct) seen = seen || SameLayout(d.holes, l.holes, 1.0);
+    if (!seen) distinct.push_back(std::move(l));
+  }
+  *layouts = std::move(distinct);
+}
+
+}  // namespace
+
+std::string NloptStatusText(int result, bool* converged) {
+  *converged = false;
+  switch (result) {
+    case nlopt::SUCCESS:
+      *converged = true;
+      return "converged";
+    case nlopt::STOPVAL_REACHED:
+      *converged = true;
+      return "converged (objective target reached)";
+    case nlopt::FTOL_REACHED:
+      *converged = true;
+      return "converged (objective tolerance)";
+    case nlopt::XTOL_REACHED:
+      *converged = true;
+      return "converged (position tolerance)";
+    case nlopt::MAXEVAL_REACHED:
+      return "not converged: evaluation limit reached";
+    case nlopt::MAXTIME_REACHED:
+      return "not converged: time limit reached";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "not converged: stopped by round-off (result usable)";
+    case nlopt::FORCED_STOP:
+      return "not converged: stopped";
+    case nlopt::OUT_OF_MEMORY:
+      return "failed: out of memory";
+    case nlopt::FAILURE:
+      return "failed: NLopt failure";
+    default:
+      return "failed: NLopt status " + std::to_string(result);
+  }
+}
+
+bool SameLayout(const std::vector<ReferenceHole>& a, const std::vector<ReferenceHole>& b,
+                double tolerance_mm) {
+  if (a.size() != b.size()) return false;
+  for (const ReferenceHole& h : a) {
+    bool near = false;
+    for (const ReferenceHole& g : b) {
+      near = near || (h.position_mm - g.position_mm).norm() <= tolerance_mm;
+    }
+    if (!near) return false;
+  }
+  return true;
+}
+
+SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
+                                      const WorkpieceSurface& surface,
+                                      const std::vector<SurfaceZone>& zones, int k,
+                                      const SearchBudget& budget) {
+  if (zones.empty() || k < 3)
+    throw std::invalid_argument("SearchContinuousLayouts: no zone or k < 3");
+  const auto start_time = std::chrono::steady_clock::now();
+  ContinuousProblem problem;
+  problem.objective = &objective;
+  problem.surface = &surface;
+  problem.zones = &zones;
+  problem.drill_holes = objective.drill_positions();
+  problem.k = k;
+  problem.positions.resize(static_cast<std::size_t>(k));
+  problem.normals.resize(static_cast<std::size_t>(k));
+
+  // Bounds: the box around every allowed zone.
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const SurfaceZone& z : zones) {
+    for (const Vec2& p : z.polygon_uv_mm) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  const unsigned n = static_cast<unsigned>(2 * k);
+  std::vector<double> lower(n), upper(n);
+  for (int i = 0; i < k; ++i) {
+    lower[2 * i] = lo.x();
+    lower[2 * i + 1] = lo.y();
+    upper[2 * i] = hi.x();
+    upper[2 * i + 1] = hi.y();
+  }
+  const std::vector<double> tolerances(static_cast<std::size_t>(problem.ConstraintCount()), 1e-6);
+  std::vector<double> g(tolerances.size());
+
+  SearchOutcome outcome;
+  for (int s = 0; s < budget.starts; ++s) {
+    // A start inside the zones: each hole uniform in the box, redrawn until
+    // it falls in a zone (the local search sees to the keep-outs).
+    RandomStream stream(budget.seed, kLayoutSearchStreamId, static_cast<std::uint64_t>(k),
+                        static_cast<std::uint64_t>(s));
+    std::vector<double> x(n);
+    for (int i = 0; i < k; ++i) {
+      for (int attempt = 0; attempt < 100000; ++attempt) {
+        const Vec2 uv(stream.Uniform(lo.x(), hi.x()), stream.Uniform(lo.y(), hi.y()));
+        x[2 * i] = uv.x();
+        x[2 * i + 1] = uv.y();
+        bool inside = false;
+        for (const SurfaceZone& z : zones) inside = inside || PolygonContains(z.polygon_uv_mm, uv);
+        if (inside) break;
+      }
+    }
+    double value = 0.0;
+    std::string error;
+    nlopt::srand(static_cast<unsigned long>(budget.seed * 1000003ULL + static_cast<unsigned>(s) +
+                                            1000ULL * static_cast<unsigned>(k)));
+    if (budget.global_evaluations > 0) {
+      nlopt::opt global(nlopt::GN_ISRES, n);
+      global.set_lower_bounds(lower);
+      global.set_upper_bounds(upper);
+      global.set_min_objective(ObjectiveThunk, &problem);
+      global.add_inequality_mconstraint(ConstraintThunk, &problem, tolerances);
+      global.set_maxeval(budget.global_evaluations);
+      const nlopt::result r = Optimise(global, x, &value, &error);
+      if (r < 0 && r != nlopt::ROUNDOFF_LIMITED && r != nlopt::FORCED_STOP) {
+        bool converged;
+        throw std::runtime_error(
+            "layout search (global, ISRES): " + NloptStatusText(r, &converged) +
+            (error.empty() ? "" : ": " + error));
+      }
+    }
+    nlopt::result r;
+    if (objective.kind() == LayoutObjectiveKind::kWorstHole) {
+      // Epigraph: [x, t], t starting at the objective of x.
+      problem.Map(x.data());
+      std::vector<double> xt = x;
+      xt.push_back(objective.Evaluate(problem.positions, problem.normals));
+      std::vector<double> lower_t = lower, upper_t = upper;
+      lower_t.push_back(0.0);
+      upper_t.push_back(std::max(10.0 * xt.back(), 1.0));
+      std::vector<double> tolerances_t = tolerances;
+      tolerances_t.resize(tolerances.size() + static_cast<std::size_t>(objective.hole_count()),
+                          1e-9);
+      std::vector<double> xtol(n, budget.position_tolerance_mm);
+      xtol.push_back(1e-9);
+      nlopt::opt local(nlopt::LN_COBYLA, n + 1);
+      local.set_lower_bounds(lower_t);
+      local.set_upper_bounds(upper_t);
+      local.set_min_objective(EpigraphObjectiveThunk, &problem);
+      local.add_inequality_mconstraint(EpigraphConstraintThunk, &problem, tolerances_t);
+      local.set_xtol_abs(xtol);
+      local.set_maxeval(std::max(1, budget.local_evaluations));
+      r = Optimise(local, xt, &value, &error);
+      x.assign(xt.begin(), xt.begin() + n);
+    } else {
+      nlopt::opt local(nlopt::LN_COBYLA, n);
+      local.set_lower_bounds(lower);
+      local.set_upper_bounds(upper);
+      local.set_min_objective(ObjectiveThunk, &problem);
+      local.add_inequality_mconstraint(ConstraintThunk, &problem, tolerances);
+      local.set_xtol_abs(budget.position_tolerance_mm);
+      local.set_maxeval(std::max(1, budget.local_evaluations));
+      r = Optimise(local, x, &value, &error);
+    }
+
+    FoundLayout found;
+    found.k = k;
+    found.start = s;
+    found.status = NloptStatusText(r, &found.converged);
+    if (!error.empty()) found.status += ": " + error;
+    problem.Constraints(x.data(), g.data());
+    found.max_violation_mm = std::max(0.0, *std::max_element(g.begin(), g.end()));
+    found.feasible = found.max_violation_mm <= kLayoutFeasibilityToleranceMm;
+    problem.Map(x.data());
+    found.objective_mm = objective.Evaluate(problem.positions, problem.normals);
+    ++problem.evaluations;
+    found.feasible = found.feasible && found.objective_mm < kDegenerateLayoutObjective;
+    for (int i = 0; i < k; ++i) {
+      const Vec2 uv(x[2 * i], x[2 * i + 1]);
+      found.holes.push_back(ReferenceHole{HoleId(i), surface.Point(uv), surface.Normal(uv)});
+      found.uv_mm.push_back(uv);
+      std::string zone;
+      double best = std::numeric_limits<double>::infinity();
+      for (const SurfaceZone& z : zones) {
+        const double d = PolygonSignedDistance(z.polygon_uv_mm, uv);
+        if (d < best) {
+          best = d;
+          zone = z.name;
+        }
+      }
+      found.zones.push_back(zone);
+    }
+    outcome.layouts.push_back(std::move(found));
+  }
+  SortAndDeduplicate(&outcome.layouts);
+  outcome.evaluations = problem.evaluations;
+  outcome.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return outcome;
+}
+
+SearchOutcome ExchangeSearch(const LayoutObjective& objective,
+                             const std::vector<LayoutCandidate>& candidates, int k,
+                             double spacing_mm, const SearchBudget& budget) {
+  const int n = static_cast<int>(candidates.size());
+  if (k < 3 || k > n) throw std::invalid_argument("ExchangeSearch: need 3 <= k <= candidates");
+  const auto start_time = std::chrono::steady_clock::now();
+  std::vector<Mat3> covariance;
+  for (const LayoutCandidate& c : candidates) {
+    covariance.push_back(objective.model().DesignCovariance(c.position_mm, c.normal));
+  }
+  auto clear = [&](int a, int b) {
+    return (candidates[static_cast<std::size_t>(a)].position_mm -
+            candidates[static_cast<std::size_t>(b)].position_mm)
+               .norm() >= spacing_mm;
+  };
+  std::vector<Vec3> positions(static_cast<std::size_t>(k));
+  std::vector<Mat3> covariances(static_cast<std::size_t>(k));
+  std::int64_t evaluations = 0;
+  auto evaluate = [&](const std::vector<int>& chosen) {
+    for (int i = 0; i < k; ++i) {
+      positions[static_cast<std::size_t>(i)] =
+          candidates[static_cast<std::size_t>(chosen[static_cast<std::size_t>(i)])].position_mm;
+      covariances[static_cast<std::size_t>(i)] =
+          covariance[static_cast<std::size_t>(chosen[static_cast<std::size_t>(i)])];
+    }
+    ++evaluations;
+    return objective.EvaluateWithCovariances(positions, covariances);
+  };
+
+  SearchOutcome outcome;
+  constexpr int kMaxPasses = 1000;
+  for (int s = 0; s < budget.starts; ++s) {
+    RandomStream stream(budget.seed, kLayoutSearchStreamId, static_cast<std::uint64_t>(k),
+                        static_cast<std::uint64_t>(s));
+    // A random k-subset that keeps the spacing: a shuffled order, taken
+    // greedily.
+    std::vector<int> order(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+    for (int i = n - 1; i > 0; --i) {
+      const int j = static_cast<int>(stream.NextBits() % static_cast<std::uint64_t>(i + 1));
+      std::swap(order[static_cast<std::size_t>(i)], order[static_cast<std::size_t>(j)]);
+    }
+    std::vector<int> chosen;
+    std::vector<bool> in(static_cast<std::size_t>(n), false);
+    for (const int c : order) {
+      if (static_cast<int>(chosen.size()) == k) break;
+      bool ok = true;
+      for (const int d : chosen) ok = ok && clear(c, d);
+      if (ok) {
+        chosen.push_back(c);
+        in[static_cast<std::size_t>(c)] = true;
+      }
+    }
+    if (static_cast<int>(chosen.size()) < k) continue;  // no spaced subset from this order
+    double current = evaluate(chosen);
+    int pass = 0;
+    for (; pass < kMaxPasses; ++pass) {
+      double best = current;
+      int best_i = -1, best_j = -1;
+      for (int i = 0; i < k; ++i) {
+        const int out = chosen[static_cast<std::size_t>(i)];
+        for (int j = 0; j < n; ++j) {
+          if (in[static_cast<std::size_t>(j)]) continue;
+          bool ok = true;
+          for (int m = 0; m < k && ok; ++m)
+            ok = m == i || clear(j, chosen[static_cast<std::size_t>(m)]);
+          if (!ok) continue;
+          chosen[static_cast<std::size_t>(i)] = j;
+          const double value = evaluate(chosen);
+          chosen[static_cast<std::size_t>(i)] = out;
+          // Strict improvement beyond rounding, so the exchange terminates.
+          if (value < best - 1e-12 * std::abs(best)) {
+            best = value;
+            best_i = i;
+            best_j = j;
+          }
+        }
+      }
+      if (best_i < 0) break;
+      in[static_cast<std::size_t>(chosen[static_cast<std::size_t>(best_i)])] = false;
+      in[static_cast<std::size_t>(best_j)] = true;
+      chosen[static_cast<std::size_t>(best_i)] = best_j;
+      current = best;
+    }
+    FoundLayout found;
+    found.k = k;
+    found.start = s;
+    found.converged = pass < kMaxPasses;
+    found.status = found.converged ? "converged (no improving exchange)"
+                                   : "not converged: exchange pass limit reached";
+    std::sort(chosen.begin(), chosen.end());
+    for (const int c : chosen) {
+      const LayoutCandidate& cand = candidates[static_cast<std::size_t>(c)];
+      found.holes.push_back(ReferenceHole{cand.id, cand.position_mm, cand.normal});
+    }
+    found.objective_mm = current;
+    found.feasible = current < kDegenerateLayoutObjective;
+    outcome.layouts.push_back(std::move(found));
+  }
+  SortAndDeduplicate(&outcome.layouts);
+  outcome.evaluations = evaluations;
+  outcome.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return outcome;
+}
+
+}  // namespace posebudget
