@@ -24,12 +24,17 @@ struct ContinuousProblem {
   std::int64_t evaluations = 0;
   std::vector<Vec3> positions, normals;
 
+  std::vector<double> mapped;  // the x that positions and normals belong to
   void Map(const double* x) {
+    // ISRES asks for the objective and the constraints at the same x, one
+    // after the other: map it once.
+    if (std::equal(mapped.begin(), mapped.end(), x)) return;
     for (int i = 0; i < k; ++i) {
       const Vec2 uv(x[2 * i], x[2 * i + 1]);
       positions[static_cast<std::size_t>(i)] = surface->Point(uv);
       normals[static_cast<std::size_t>(i)] = surface->Normal(uv);
     }
+    mapped.assign(x, x + 2 * k);
   }
   int ConstraintCount() const { return 2 * k + k * (k - 1) / 2; }
   // Zone i, keep-out from drill holes i, then spacing of each pair: <= 0.
@@ -187,6 +192,7 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
   problem.k = k;
   problem.positions.resize(static_cast<std::size_t>(k));
   problem.normals.resize(static_cast<std::size_t>(k));
+  problem.mapped.assign(static_cast<std::size_t>(2 * k), std::numeric_limits<double>::quiet_NaN());
 
   // Bounds: the box around every allowed zone.
   Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -243,9 +249,23 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
             (error.empty() ? "" : ": " + error));
       }
     }
-    nlopt::result r;
-    if (objective.kind() == LayoutObjectiveKind::kWorstHole) {
-      // Epigraph: [x, t], t starting at the objective of x.
+    // Local refinement: COBYLA on the objective as it is, then, for the
+    // min-max objective, a polish in epigraph form (see above), which is
+    // where the kinks would stall the plain form; it costs more per step
+    // (a constraint per drill hole), so it gets a quarter of the budget.
+    const bool epigraph = objective.kind() == LayoutObjectiveKind::kWorstHole;
+    const int plain_budget =
+        std::max(1, epigraph ? budget.local_evaluations * 3 / 4 : budget.local_evaluations);
+    nlopt::opt local(nlopt::LN_COBYLA, n);
+    local.set_lower_bounds(lower);
+    local.set_upper_bounds(upper);
+    local.set_min_objective(ObjectiveThunk, &problem);
+    local.add_inequality_mconstraint(ConstraintThunk, &problem, tolerances);
+    local.set_xtol_abs(budget.position_tolerance_mm);
+    local.set_maxeval(plain_budget);
+    nlopt::result r = Optimise(local, x, &value, &error);
+    if (epigraph && r > 0) {
+      // [x, t], t starting at the objective of x.
       problem.Map(x.data());
       std::vector<double> xt = x;
       xt.push_back(objective.Evaluate(problem.positions, problem.normals));
@@ -257,24 +277,19 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
                           1e-9);
       std::vector<double> xtol(n, budget.position_tolerance_mm);
       xtol.push_back(1e-9);
-      nlopt::opt local(nlopt::LN_COBYLA, n + 1);
-      local.set_lower_bounds(lower_t);
-      local.set_upper_bounds(upper_t);
-      local.set_min_objective(EpigraphObjectiveThunk, &problem);
-      local.add_inequality_mconstraint(EpigraphConstraintThunk, &problem, tolerances_t);
-      local.set_xtol_abs(xtol);
-      local.set_maxeval(std::max(1, budget.local_evaluations));
-      r = Optimise(local, xt, &value, &error);
+      nlopt::opt polish(nlopt::LN_COBYLA, n + 1);
+      polish.set_lower_bounds(lower_t);
+      polish.set_upper_bounds(upper_t);
+      polish.set_min_objective(EpigraphObjectiveThunk, &problem);
+      polish.add_inequality_mconstraint(EpigraphConstraintThunk, &problem, tolerances_t);
+      polish.set_xtol_abs(xtol);
+      // Small first steps: the plain search has brought x close.
+      std::vector<double> step(n, 2.0);
+      step.push_back(0.01 * xt.back());
+      polish.set_initial_step(step);
+      polish.set_maxeval(std::max(1, budget.local_evaluations - plain_budget));
+      r = Optimise(polish, xt, &value, &error);
       x.assign(xt.begin(), xt.begin() + n);
-    } else {
-      nlopt::opt local(nlopt::LN_COBYLA, n);
-      local.set_lower_bounds(lower);
-      local.set_upper_bounds(upper);
-      local.set_min_objective(ObjectiveThunk, &problem);
-      local.add_inequality_mconstraint(ConstraintThunk, &problem, tolerances);
-      local.set_xtol_abs(budget.position_tolerance_mm);
-      local.set_maxeval(std::max(1, budget.local_evaluations));
-      r = Optimise(local, x, &value, &error);
     }
 
     FoundLayout found;
