@@ -24,6 +24,7 @@ struct ContinuousProblem {
   std::int64_t evaluations = 0;
   std::vector<Vec3> positions, normals;
 
+  std::vector<double> penalty_g;
   std::vector<double> mapped;  // the x that positions and normals belong to
   void Map(const double* x) {
     // ISRES asks for the objective and the constraints at the same x, one
@@ -36,8 +37,8 @@ struct ContinuousProblem {
     }
     mapped.assign(x, x + 2 * k);
   }
-  int ConstraintCount() const { return 2 * k + k * (k - 1) / 2; }
-  // Zone i, keep-out from drill holes i, then spacing of each pair: <= 0.
+  int ConstraintCount() const { return 3 * k; }
+  // Zone of hole i, its keep-out from the drill holes, its spacing: <= 0.
   void Constraints(const double* x, double* g) {
     Map(x);
     int c = 0;
@@ -55,12 +56,17 @@ struct ContinuousProblem {
                                  .minCoeff();
       g[c++] = surface->keep_out.drill_hole_mm - nearest;
     }
+    // Spacing: one constraint per hole, its nearest neighbour (k constraints
+    // instead of k(k-1)/2 pairs: COBYLA's work grows with their number).
     for (int i = 0; i < k; ++i) {
-      for (int j = i + 1; j < k; ++j) {
-        g[c++] = surface->keep_out.reference_hole_mm -
-                 (positions[static_cast<std::size_t>(i)] - positions[static_cast<std::size_t>(j)])
-                     .norm();
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < k; ++j) {
+        if (j == i) continue;
+        nearest = std::min(nearest, (positions[static_cast<std::size_t>(i)] -
+                                     positions[static_cast<std::size_t>(j)])
+                                        .squaredNorm());
       }
+      g[c++] = surface->keep_out.reference_hole_mm - std::sqrt(nearest);
     }
   }
 };
@@ -74,6 +80,19 @@ double ObjectiveThunk(unsigned, const double* x, double*, void* data) {
 
 void ConstraintThunk(unsigned, double* result, unsigned, const double* x, double*, void* data) {
   static_cast<ContinuousProblem*>(data)->Constraints(x, result);
+}
+
+// The global stage's objective: CRS2 takes no constraints, so violations
+// add to the objective, 1 per mm (an exact penalty: the objective changes by
+// ~1e-4 of a mm per mm of hole position, so no violated layout can win).
+double PenaltyThunk(unsigned n, const double* x, double* grad, void* data) {
+  auto* p = static_cast<ContinuousProblem*>(data);
+  const double f = ObjectiveThunk(n, x, grad, data);
+  p->penalty_g.resize(static_cast<std::size_t>(p->ConstraintCount()));
+  p->Constraints(x, p->penalty_g.data());
+  double violation = 0.0;
+  for (const double g : p->penalty_g) violation += std::max(0.0, g);
+  return f + violation;
 }
 
 // The min-max objective in epigraph form, for the local search: minimise t
@@ -235,18 +254,16 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
     nlopt::srand(static_cast<unsigned long>(budget.seed * 1000003ULL + static_cast<unsigned>(s) +
                                             1000ULL * static_cast<unsigned>(k)));
     if (budget.global_evaluations > 0) {
-      nlopt::opt global(nlopt::GN_ISRES, n);
+      nlopt::opt global(nlopt::GN_CRS2_LM, n);
       global.set_lower_bounds(lower);
       global.set_upper_bounds(upper);
-      global.set_min_objective(ObjectiveThunk, &problem);
-      global.add_inequality_mconstraint(ConstraintThunk, &problem, tolerances);
+      global.set_min_objective(PenaltyThunk, &problem);
       global.set_maxeval(budget.global_evaluations);
       const nlopt::result r = Optimise(global, x, &value, &error);
       if (r < 0 && r != nlopt::ROUNDOFF_LIMITED && r != nlopt::FORCED_STOP) {
         bool converged;
-        throw std::runtime_error(
-            "layout search (global, ISRES): " + NloptStatusText(r, &converged) +
-            (error.empty() ? "" : ": " + error));
+        throw std::runtime_error("layout search (global, CRS2): " + NloptStatusText(r, &converged) +
+                                 (error.empty() ? "" : ": " + error));
       }
     }
     // Local refinement: COBYLA on the objective as it is, then, for the

@@ -1,9 +1,12 @@
 // Searches for the reference-hole layout that minimises a LayoutObjective.
 //
 // Continuous: k holes anywhere in the surface's allowed zones, each hole a
-// point (u, v). NLopt's ISRES (a global evolution strategy with stochastic
-// ranking of the constraints) explores from a random start inside the
-// zones; COBYLA then refines the result with the constraints as they are:
+// point (u, v). NLopt's CRS2-LM (controlled random search with local
+// mutation; the constraints as an exact penalty) explores from a random
+// start inside the zones. It costs a fraction of ISRES per evaluation (whose
+// stochastic ranking draws ~n random numbers per comparison) and found the
+// same optima on the wing panel. COBYLA then refines the result with the
+// constraints as they are:
 // every hole inside a zone (signed distance to the nearest zone <= 0), clear
 // of every drill hole and of every other reference hole. Several starts,
 // each with its own fixed seed (nlopt::srand), make the search multi-start
@@ -32,7 +35,7 @@ constexpr double kLayoutFeasibilityToleranceMm = 1e-3;
 struct SearchBudget {
   std::uint64_t seed = 1;
   int starts = 6;
-  int global_evaluations = 20000;  // ISRES, per start
+  int global_evaluations = 20000;  // CRS2, per start
   int local_evaluations = 6000;    // COBYLA, per start
   double position_tolerance_mm = 1e-3;
 };

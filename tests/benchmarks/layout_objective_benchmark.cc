@@ -41,7 +41,7 @@ void BM_LayoutObjective(benchmark::State& state) {
 }
 BENCHMARK(BM_LayoutObjective)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
-// The whole continuous search (ISRES + COBYLA, one start) for 8 holes;
+// The whole continuous search (ISRES + COBYLA, one start) for 4 and 8 holes;
 // layouts_per_s counts objective evaluations per second of search.
 void BM_LayoutSearch(benchmark::State& state) {
   const Study& study = Panel();
@@ -54,14 +54,22 @@ void BM_LayoutSearch(benchmark::State& state) {
   std::int64_t evaluations = 0;
   double seconds = 0.0;
   for (auto _ : state) {
-    const SearchOutcome outcome = SearchContinuousLayouts(
-        objective, *study.workpiece_surface, study.workpiece_surface->zones, 8, budget);
+    const SearchOutcome outcome =
+        SearchContinuousLayouts(objective, *study.workpiece_surface, study.workpiece_surface->zones,
+                                static_cast<int>(state.range(0)), budget);
     evaluations += outcome.evaluations;
     seconds += outcome.seconds;
   }
-  state.counters["layouts_per_s"] = evaluations / seconds;
+  // Per second of the search's wall time (on a shared machine that also
+  // counts the time other processes hold the core) and per second of this
+  // thread's CPU time (kIsRate divides by the CPU time benchmark measures).
+  state.counters["layouts_per_s"] = static_cast<double>(evaluations) / seconds;
+  state.counters["layouts_per_cpu_s"] =
+      benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
+  state.counters["layouts_per_search"] =
+      static_cast<double>(evaluations) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_LayoutSearch)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_LayoutSearch)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 }  // namespace posebudget
