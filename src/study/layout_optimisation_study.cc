@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "io/config_tree.h"
 #include "io/number_format.h"
 #include "study/layout_runs.h"
 #include "study/reports.h"
@@ -85,17 +86,22 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
     evaluations += s.evaluations;
     search_seconds += s.seconds;
     if (s.layouts.empty() || !s.layouts.front().feasible) {
-      throw InputError(
-          study.file + ": layout_optimisation: no feasible layout of " + std::to_string(k) +
-          " reference holes " +
-          (settings.discrete
-               ? "among the candidates (spacing " + FormatNumber(settings.spacing_mm) + " mm)"
-               : "in zone(s) " + ZoneNames(settings.zones) + " with keep-outs of " +
-                     FormatNumber(study.workpiece_surface->keep_out.drill_hole_mm) +
-                     " mm to drill holes and " +
-                     FormatNumber(study.workpiece_surface->keep_out.reference_hole_mm) +
-                     " mm between reference holes") +
-          ": enlarge the zones, relax the keep-outs or lower k");
+      // An input problem: the zones cannot hold k holes with these
+      // keep-outs. Reported at the study's k (exit 2, nothing written).
+      const ConfigNode* section = study.source.tree.Find("layout_optimisation");
+      const ConfigNode* k_node = section ? section->Find("k") : nullptr;
+      throw ConfigError(
+          k_node ? k_node->mark : (section ? section->key_mark : SourceMark{}),
+          "layout_optimisation.k",
+          "no feasible layout of " + std::to_string(k) + " reference holes " +
+              (settings.discrete
+                   ? "among the candidates (spacing " + FormatNumber(settings.spacing_mm) + " mm)"
+                   : "in zone(s) " + ZoneNames(settings.zones) + " with keep-outs of " +
+                         FormatNumber(study.workpiece_surface->keep_out.drill_hole_mm) +
+                         " mm to drill holes and " +
+                         FormatNumber(study.workpiece_surface->keep_out.reference_hole_mm) +
+                         " mm between reference holes") +
+              ": enlarge the zones, relax the keep-outs or lower k");
     }
     const double best = s.layouts.front().objective_mm;
     searches.push_back(std::move(s));

@@ -162,6 +162,11 @@ TEST(LayoutOptimisationStudy, BadZonesAndKExitTwoNamingThem) {
        zones_prefix +
            "      - {name: drilled, polygon_uv_mm: [[-20, -20], [20, -20], [20, 20], [-20, 20]]}\n",
        "zone 'drilled' is infeasible"},
+      {"zone too small for k holes",
+       "  k: 4\n  search: {starts: 1, global_evaluations: 500, local_evaluations: 500}\n",
+       zones_prefix + "      - {name: small, polygon_uv_mm: [[380, -590], [455, -590], [455, "
+                      "-500], [380, -500]]}\n",
+       "layout_optimisation.k: no feasible layout of 4 reference holes in zone(s) 'small'"},
       {"unknown zone", "  k: 4\n  zones: [root_trim, wingtip]\n", "", "no zone 'wingtip'"},
       {"k above candidates",
        "  k: 4\n  candidates:\n    - {id: A, uv_mm: [400, -560]}\n    - {id: B, uv_mm: [-400, "
