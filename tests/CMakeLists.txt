@@ -25,7 +25,7 @@ function(posebudget_test stage)
 endfunction()
 
 foreach(stage geometry random metrology robot calibration compensation simulation
-              statistics study report io cli)
+              statistics optimisation study report io cli)
   posebudget_test(${stage})
 endforeach()
 
