@@ -1,2 +1,3 @@
 target_sources(posebudget_core PRIVATE robot_config.cc piece_configs.cc study.cc reports.cc
-  study_runner.cc variant_runs.cc budget_study.cc layout_study.cc sweep_study.cc)
+  study_runner.cc variant_runs.cc budget_study.cc layout_study.cc sweep_study.cc
+  scenario_study.cc cost_allocation_study.cc)

@@ -199,12 +199,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
         p95_differences[l].push_back(p95);
         csv.Number(p95.estimate).Number(p95.ci_lo).Number(p95.ci_hi);
         csv.Number(p95.unpaired_ci_lo).Number(p95.unpaired_ci_hi);
-        PairedDifference mean_difference;
-        const std::vector<double> mx = SampleMeans(x, holes), my = SampleMeans(y, holes);
-        for (std::size_t i = 0; i < mx.size(); ++i) {
-          if (!std::isnan(mx[i]) && !std::isnan(my[i])) mean_difference.Add(mx[i], my[i]);
-        }
-        const PairedComparison c = mean_difference.Compare(lo_hi);
+        const PairedComparison c = PairedMeanDifference(x, y, holes, lo_hi);
         csv.Number(c.paired.estimate).Number(c.paired.ci_lo).Number(c.paired.ci_hi);
         csv.Number(c.unpaired.ci_lo).Number(c.unpaired.ci_hi);
         csv.EndRow();

@@ -7,15 +7,18 @@
 #include "io/number_format.h"
 #include "simulation/sample_simulator.h"
 #include "statistics/exact_moments.h"
+#include "study/cost_allocation_study.h"
 #include "study/piece_configs.h"
 #include "study/robot_config.h"
+#include "study/scenario_study.h"
 
 namespace posebudget {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kStudyTypes = {"monte_carlo", "budget", "layouts", "sweep"};
+const std::vector<std::string> kStudyTypes = {"monte_carlo", "budget",    "layouts",
+                                              "sweep",       "scenarios", "allocation"};
 const char* const kPieces[] = {"robot", "tracker", "end_effector", "workpiece", "cell", "errors"};
 
 // A piece is a path (relative to the file naming it), a map with `file` and
@@ -95,7 +98,33 @@ StudyTree LoadStudyTree(const std::string& path) {
   return source;
 }
 
-namespace {
+void ApplyStudyOverride(StudyTree* tree, const ConfigNode& overrides, const std::string& key_path) {
+  const ConfigReader over(overrides, key_path);
+  const fs::path directory = fs::path(tree->path).parent_path();
+  for (const auto& [key, value] : overrides.entries) {
+    if (key == "study") {
+      over.Fail(key,
+                "the study section cannot be overridden: every variant runs on the study's "
+                "samples and seed (common random numbers)");
+    }
+    ConfigNode* slot = tree->tree.Find(key);
+    const bool is_piece =
+        std::find(std::begin(kPieces), std::end(kPieces), key) != std::end(kPieces);
+    const bool swaps_piece =
+        is_piece && (value.kind == ConfigNode::Kind::kScalar ||
+                     (value.kind == ConfigNode::Kind::kMap && value.Find("file")));
+    if (swaps_piece) {
+      ConfigNode piece = LoadPiece(over, key, directory, &tree->files);
+      const SourceMark key_mark = slot->key_mark;
+      *slot = std::move(piece);
+      slot->key_mark = key_mark;
+    } else if (slot) {
+      MergeConfig(slot, value, IsDistributionNode);
+    } else {
+      tree->tree.entries.emplace_back(key, value);
+    }
+  }
+}
 
 std::vector<Metric> ReadMetrics(const ConfigReader& r, const std::string& key,
                                 const std::vector<Metric>& fallback) {
@@ -125,6 +154,8 @@ std::vector<Metric> ReadMetrics(const ConfigReader& r, const std::string& key,
   if (r.resolved()) r.resolved()->Set(key, resolved_list);
   return metrics;
 }
+
+namespace {
 
 const std::vector<Metric> kDefaultBudgetMetrics = {Metric::kPosition3d, Metric::kPositionInplane,
                                                    Metric::kPositionNormal, Metric::kNormality};
@@ -346,8 +377,8 @@ Study ReadStudy(const StudyTree& source) {
     }
   });
   // The section of the study's type (and only that one).
-  const char* const type_sections[] = {"budget", "layouts", "sweep"};
-  for (int t = 0; t < 3; ++t) {
+  const char* const type_sections[] = {"budget", "layouts", "sweep", "scenarios", "allocation"};
+  for (int t = 0; t < 5; ++t) {
     const bool wanted = static_cast<int>(study.type) == t + 1;
     if (!wanted) {
       if (top.Node(type_sections[t])) {
@@ -365,6 +396,10 @@ Study ReadStudy(const StudyTree& source) {
         ReadLayouts(r, study.cell.workpiece, &study.layouts);
       }
       if (study.type == StudyType::kSweep) ReadSweep(r, source.tree, &study.sweep);
+      if (study.type == StudyType::kScenarios) ReadScenarioSettings(r, study, &study.scenarios);
+      if (study.type == StudyType::kAllocation) {
+        ReadAllocationSettings(r, study, &study.allocation);
+      }
     });
   }
   top.Finish();

@@ -15,7 +15,7 @@
 
 namespace posebudget {
 
-enum class StudyType { kMonteCarlo, kBudget, kLayouts, kSweep };
+enum class StudyType { kMonteCarlo, kBudget, kLayouts, kSweep, kScenarios, kAllocation };
 const char* StudyTypeName(StudyType type);
 
 // The study file with its pieces loaded and merged in (each piece key holds
@@ -72,6 +72,49 @@ struct SweepSettings {
   std::optional<SweepTarget> target;
 };
 
+// type: scenarios. Named what-if variants, each an override of the study
+// tree merged like a piece override; the first is the reference of every
+// paired difference.
+struct ScenarioVariant {
+  std::string name;
+  std::string description;
+  ConfigNode overrides;  // a map of study keys (pieces, compensation, spec, ...)
+};
+struct ScenarioSettings {
+  std::vector<ScenarioVariant> variants;
+  std::vector<Metric> metrics;
+  int bootstrap_resamples = 400;
+  double confidence = 0.95;
+};
+
+// type: allocation. Parameters (paths into the study tree) with bounds and
+// a cost model each; the cheapest mix that keeps the verified conformance.
+struct CostModel {
+  enum class Kind { kReciprocal, kExponential, kTable };
+  Kind kind = Kind::kReciprocal;
+  double a = 0.0, b = 0.0, c = 0.0;              // a + b/t, a + b exp(-c t)
+  std::vector<std::pair<double, double>> table;  // (value, cost), value increasing
+  double Cost(double value) const;
+  std::string Describe() const;
+};
+struct AllocationParameter {
+  std::string path;
+  double lower = 0.0, upper = 0.0;
+  std::optional<double> start;  // default: the middle of the bounds
+  bool integer = false;         // rounded before it is written (max_iterations)
+  CostModel cost;
+};
+struct AllocationSettings {
+  std::vector<AllocationParameter> parameters;
+  double cost_per_iteration = 0.0;  // per mean correction per hole: cycle time
+  double conformance_pct = 99.0;    // holes within every limit, at the lower bound
+  double confidence = 0.95;         // of the two-sided interval whose lower end counts
+  int max_steps = 10;               // trust-region steps, each verified by a run
+  double initial_radius = 0.25;     // trust region, as a fraction of each range
+  double min_radius = 0.02;
+  std::int64_t verification_samples = 0;  // of the fresh run; 0: study.samples
+};
+
 struct Study {
   std::string name;
   std::string description;
@@ -90,6 +133,8 @@ struct Study {
   BudgetSettings budget;
   LayoutSettings layouts;
   SweepSettings sweep;
+  ScenarioSettings scenarios;
+  AllocationSettings allocation;
 
   // Holes the nominal robot cannot reach through the nominal frames (they
   // are simulated and reported as unreachable).
@@ -111,6 +156,18 @@ Study LoadStudy(const std::string& path);
 // Sets the number at `path` ("a.b[2].c") in the tree; throws InputError
 // naming the path if it does not lead to an existing scalar.
 void SetTreeNumber(ConfigNode* tree, const std::string& path, double value);
+
+// Merges `overrides` (a map of top-level study keys) onto the tree with the
+// rules of piece overrides: a piece given as a file path, or as a map with
+// `file:`, replaces the tree's piece (paths relative to the study file); a
+// map without `file:` merges key by key onto it, a distribution replacing
+// the piece's whole. Other keys (compensation, spec, ...) merge alike.
+// `key_path` names the override in messages. Throws ConfigError.
+void ApplyStudyOverride(StudyTree* tree, const ConfigNode& overrides, const std::string& key_path);
+
+// A list of metric names at `key` (absent: `fallback`, recorded).
+std::vector<Metric> ReadMetrics(const ConfigReader& r, const std::string& key,
+                                const std::vector<Metric>& fallback);
 
 // Applies command-line overrides and records them in the resolved tree.
 void OverrideSamples(Study* study, std::int64_t samples);

@@ -5,8 +5,10 @@
 #include "io/number_format.h"
 #include "simulation/monte_carlo.h"
 #include "study/budget_study.h"
+#include "study/cost_allocation_study.h"
 #include "study/layout_study.h"
 #include "study/reports.h"
+#include "study/scenario_study.h"
 #include "study/sweep_study.h"
 
 namespace posebudget {
@@ -84,6 +86,8 @@ std::int64_t TotalSamples(const Study& study) {
   if (study.type == StudyType::kBudget) return BudgetSamples(study);
   if (study.type == StudyType::kLayouts) return LayoutSamples(study);
   if (study.type == StudyType::kSweep) return SweepSamples(study);
+  if (study.type == StudyType::kScenarios) return ScenarioSamples(study);
+  if (study.type == StudyType::kAllocation) return AllocationSamples(study);
   return study.samples;
 }
 
@@ -97,6 +101,10 @@ StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options) {
       return RunLayoutStudy(study, options);
     case StudyType::kSweep:
       return RunSweepStudy(study, options);
+    case StudyType::kScenarios:
+      return RunScenarioStudy(study, options);
+    case StudyType::kAllocation:
+      return RunAllocationStudy(study, options);
   }
   throw std::logic_error("unknown study type");
 }

@@ -28,13 +28,12 @@ double Conformance(const RunStatistics& s, const SweepTarget& target) {
 // Reads the study with the parameters set (full validation), and runs it.
 RunStatistics RunPoint(const Study& study, const std::vector<double>& values,
                        StudyProgress& progress) {
-  StudyTree tree = study.source;
-  for (std::size_t p = 0; p < values.size(); ++p) {
-    SetTreeNumber(&tree.tree, study.sweep.parameters[p].path, values[p]);
-  }
-  const Study point = ReadStudy(tree);
-  const InverseKinematics ik = MakeInverseKinematics(point);
-  return RunVariant(point, StudyVariant(point), ik, point.samples, {}, progress).statistics;
+  const Study point = ReadVariantStudy(study, [&](StudyTree* tree) {
+    for (std::size_t p = 0; p < values.size(); ++p) {
+      SetTreeNumber(&tree->tree, study.sweep.parameters[p].path, values[p]);
+    }
+  });
+  return RunStudyVariant(point, point.samples, {}, progress).statistics;
 }
 
 std::string ColumnName(const std::string& path) {

@@ -19,6 +19,53 @@ HoleValue CompensatedMetric(Metric metric) {
   };
 }
 
+HoleValue ConformingPct(const SpecLimits& spec) {
+  return [spec](const HoleOutcome& hole) {
+    return hole.HasResidual() && spec.Conforms(hole.compensated) ? 100.0 : 0.0;
+  };
+}
+
+HoleValue Corrections() {
+  return [](const HoleOutcome& hole) {
+    return hole.HasResidual() ? static_cast<double>(hole.corrections) : kMissing;
+  };
+}
+
+Study ReadVariantStudy(const Study& study, const std::function<void(StudyTree*)>& edit) {
+  StudyTree tree = study.source;
+  ConfigNode* header = tree.tree.Find("study");
+  if (study.type != StudyType::kMonteCarlo) {
+    auto& entries = tree.tree.entries;
+    for (auto it = entries.begin(); it != entries.end(); ++it) {
+      if (it->first == StudyTypeName(study.type)) {
+        entries.erase(it);
+        break;
+      }
+    }
+    header->Set("type", ConfigNode::Scalar("monte_carlo"));
+  }
+  header->Set("samples", ConfigNode::Scalar(std::to_string(study.samples)));
+  header->Set("seed", ConfigNode::Scalar(std::to_string(study.seed)));
+  if (edit) edit(&tree);
+  return ReadStudy(tree);
+}
+
+VariantResult RunStudyVariant(const Study& variant, std::int64_t count,
+                              const std::vector<HoleValue>& values, StudyProgress& progress) {
+  const InverseKinematics ik = MakeInverseKinematics(variant);
+  return RunVariant(variant, StudyVariant(variant), ik, count, values, progress);
+}
+
+PairedComparison PairedMeanDifference(const std::vector<double>& x, const std::vector<double>& y,
+                                      int holes, double confidence) {
+  PairedDifference difference;
+  const std::vector<double> mx = SampleMeans(x, holes), my = SampleMeans(y, holes);
+  for (std::size_t i = 0; i < mx.size() && i < my.size(); ++i) {
+    if (!std::isnan(mx[i]) && !std::isnan(my[i])) difference.Add(mx[i], my[i]);
+  }
+  return difference.Compare(confidence);
+}
+
 RunControl StudyProgress::Control() {
   RunControl control;
   control.threads = options_.threads;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "simulation/monte_carlo.h"
+#include "statistics/paired_difference.h"
 #include "study/study.h"
 #include "study/study_runner.h"
 
@@ -70,6 +71,30 @@ VariantResult RunVariant(const Study& study, const Variant& variant, const Inver
                          std::int64_t count, const std::vector<HoleValue>& values,
                          StudyProgress& progress,
                          const std::function<SampleAddress(std::int64_t)>& address_of = nullptr);
+
+// 100 when the hole was drilled within every spec limit, else 0 (unreachable
+// and failed holes count as not conforming, as in HoleCounts).
+HoleValue ConformingPct(const SpecLimits& spec);
+// Corrections made at the hole; NaN when it was not drilled.
+HoleValue Corrections();
+
+// A variant of the study as a plain Monte Carlo study: a copy of
+// study.source with the study type's own section dropped, the study's
+// samples and seed written in (every variant runs on the same samples),
+// `edit` applied, and read again by ReadStudy, so it passes the whole
+// validation. Throws ConfigError / InputError as ReadStudy does.
+Study ReadVariantStudy(const Study& study, const std::function<void(StudyTree*)>& edit);
+// Runs such a variant study on its own cell and settings (its seed: common
+// random numbers with every other variant of the same seed).
+VariantResult RunStudyVariant(const Study& variant, std::int64_t count,
+                              const std::vector<HoleValue>& values, StudyProgress& progress);
+
+// Paired difference of the per-sample panel means (SampleMeans) of y and x:
+// the samples are independent, the holes of one sample are not, so the
+// sample is the unit of the normal interval. Samples where either is
+// missing are left out.
+PairedComparison PairedMeanDifference(const std::vector<double>& x, const std::vector<double>& y,
+                                      int holes, double confidence);
 
 // Per-sample panel means of a values array: the mean over the holes of
 // sample i (NaN-free holes only); NaN when none.

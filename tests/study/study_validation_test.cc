@@ -95,9 +95,9 @@ TEST_F(StudyValidationTest, WrongTypesAndChoices) {
   bad_samples.replace(bad_samples.find("samples: 10"), 11, "samples: abc");
   ExpectRejected(bad_samples,
                  {"study.yaml:3:12: study.samples: expected an integer >= 1, got 'abc'"});
-  ExpectRejected(Study("  type: montecarlo\n"),
-                 {"study.type: expected one of monte_carlo, budget, layouts, sweep, got "
-                  "'montecarlo' (did you mean 'monte_carlo'?)"});
+  ExpectRejected(Study("  type: montecarlo\n"), {"study.type: expected one of monte_carlo, budget, "
+                                                 "layouts, sweep, scenarios, allocation, got "
+                                                 "'montecarlo' (did you mean 'monte_carlo'?)"});
   ExpectRejected(Study("", "compensation: {max_iterations: 2.5}\n"),
                  {"compensation.max_iterations: expected an integer in [0, 15], got '2.5'"});
 }

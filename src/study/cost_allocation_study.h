@@ -1,0 +1,36 @@
+// type: allocation — the cheapest mix of tolerances and loop settings that
+// keeps the drilled holes' conformance.
+//
+// Each parameter is a path into the study (as in a sweep) with bounds and a
+// cost model (reciprocal a + b/t, exponential a + b exp(-c t), or a table,
+// piecewise linear); the loop's cycle time counts as a cost per mean
+// correction per hole, so delta_p is traded against yield. The goal is the
+// least total cost with the conformance of holes within every spec limit at
+// or above the target at the lower end of its confidence interval.
+//
+// Under common random numbers that conformance is a step function of the
+// parameters, useless to a gradient or simplex. The search therefore fits a
+// smooth surrogate to full Monte Carlo runs on common random numbers (a
+// logistic model of the conformance in the squared parameters, which is the
+// exact form when the drilled error is Gaussian with a variance linear in
+// the squared tolerances, and a linear model of the corrections), weighted
+// towards the current point; NLopt's COBYLA minimises the cost on it within
+// a trust region; every proposed step is verified by a Monte Carlo run and
+// accepted only if that run meets the target and costs less. The final
+// allocation is run once more on fresh samples (seed + 1) and reported with
+// its interval.
+#pragma once
+
+#include "study/variant_runs.h"
+
+namespace posebudget {
+
+void ReadAllocationSettings(const ConfigReader& r, const Study& study,
+                            AllocationSettings* settings);
+
+// The most samples the allocation may simulate: the design runs, one per
+// trust-region step, and the fresh verification.
+std::int64_t AllocationSamples(const Study& study);
+StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options);
+
+}  // namespace posebudget

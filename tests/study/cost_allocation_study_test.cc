@@ -1,0 +1,232 @@
+// The allocation's known answer: with only the reference-hole error and the
+// tracker's in-situ noise on, and delta_p so large that the loop never
+// corrects, the drilled hole's error is linear in independent Gaussian-like
+// inputs, so its mean square is g1 t1^2 + g2 t2^2 and any conformance
+// target is a bound on it. The reciprocal cost b1/t1 + b2/t2 is then least
+// where (Lagrange) b_j / t_j^2 = 2 lambda g_j t_j, i.e. at the ratio
+//   t1 / t2 = (b1 g2 / (b2 g1))^(1/3).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/csv.h"
+#include "study/cost_allocation_study.h"
+#include "support/run_command.h"
+
+namespace posebudget {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::WriteWholeFile;
+
+const std::string kConfigs = std::string(POSEBUDGET_SOURCE_DIR) + "/configs/";
+
+// One drill hole at the panel's centre, the panel's four reference holes;
+// the instrument's own noise off so that the tracker's error is the in-situ
+// term alone (isotropic, sigma = in_situ_sigma_mm per axis).
+std::string KnownAnswerStudy(std::int64_t samples, int max_steps) {
+  return "study: {name: known_answer, type: allocation, samples: " + std::to_string(samples) +
+         ", seed: 11}\n"
+         "robot: " +
+         kConfigs +
+         "robots/kuka_kr500_r2830.yaml\n"
+         "tracker:\n  file: " +
+         kConfigs +
+         "trackers/leica_at500.yaml\n"
+         "  noise: {range: {constant_um: 0, per_m_um: 0}, transverse: {constant_um: 0, per_m_um: "
+         "0}}\n"
+         "end_effector: " +
+         kConfigs +
+         "end_effectors/drilling_end_effector.yaml\n"
+         "workpiece:\n  file: " +
+         kConfigs +
+         "workpieces/wing_panel.yaml\n"
+         "  drill_holes:\n"
+         "    - {id: S3-06, position_mm: [0, 0, 0], normal: [0, 0, -1], x_axis: [0, -1, 0]}\n"
+         "cell: " +
+         kConfigs +
+         "cells/wing_panel_cell.yaml\n"
+         "errors:\n  file: " +
+         kConfigs +
+         "errors/all_off.yaml\n"
+         "  reference_holes: {enabled: true, position_mm: {normal: 0.05}}\n"
+         "  tracker: {enabled: true, in_situ_sigma_mm: 0.02}\n"
+         "compensation: {position_tolerance_mm: 100, angle_tolerance_deg: 90, max_iterations: 5}\n"
+         "spec: {position_mm: 0.1, position_normal_mm: 100, normality_deg: 90}\n"
+         "allocation:\n"
+         "  parameters:\n"
+         "    - path: errors.reference_holes.position_mm.normal\n"
+         "      bounds: [0.005, 0.15]\n"
+         "      start: 0.05\n"
+         "      cost: {reciprocal: {a: 0, b: 1}}\n"
+         "    - path: errors.tracker.in_situ_sigma_mm\n"
+         "      bounds: [0.002, 0.06]\n"
+         "      start: 0.02\n"
+         "      cost: {reciprocal: {a: 0, b: 0.1}}\n"
+         "  target: {conformance_pct: 90, confidence: 0.95}\n"
+         "  search: {max_steps: " +
+         std::to_string(max_steps) + ", min_radius: 0.01}\n";
+}
+
+// Mean square of the drilled in-plane error of the one hole, over a run.
+double MeanSquare(const Study& study) {
+  StudyRunOptions options;
+  StudyProgress progress(options, study.samples);
+  const VariantResult r = RunStudyVariant(study, study.samples,
+                                          {CompensatedMetric(Metric::kPositionInplane)}, progress);
+  double sum = 0.0;
+  std::int64_t n = 0;
+  for (const double v : r.values[0]) {
+    if (std::isnan(v)) continue;
+    sum += v * v;
+    ++n;
+  }
+  return sum / static_cast<double>(n);
+}
+
+TEST(CostAllocationStudy, ReciprocalCostsMeetTheLagrangeClosedForm) {
+  testing::TempDirectory temp("posebudget");
+  const std::int64_t samples = 3000;
+  const fs::path file = temp.path() / "known_answer.yaml";
+  WriteWholeFile(file, KnownAnswerStudy(samples, 12));
+  const Study study = LoadStudy(file.string());
+
+  // The sensitivities g_j, each source alone at its start value, on
+  // samples of their own (seed + 2): the mean square of a 2-D error has a
+  // relative standard error of about 1/sqrt(N) (sd(|e|^2) = mean for an
+  // isotropic Gaussian). The reference holes are given as a normal (sigma)
+  // rather than a 'max' bound: a truncated distribution is not Gaussian,
+  // and the conformance would not be a function of the mean square alone.
+  Study alone = study;
+  alone.seed = study.seed + 2;
+  alone.samples = 10000;
+  alone.sources[static_cast<int>(ErrorSource::kTracker)] = false;
+  const double g1 = MeanSquare(alone) / (0.05 * 0.05);
+  alone.sources = study.sources;
+  alone.sources[static_cast<int>(ErrorSource::kReferenceHoles)] = false;
+  const double g2 = MeanSquare(alone) / (0.02 * 0.02);
+  const double closed_form_ratio = std::cbrt((1.0 * g2) / (0.1 * g1));
+
+  StudyRunOptions options;
+  options.output_directory = (temp.path() / "reports").string();
+  const StudyOutcome outcome = RunStudy(study, options);
+  ASSERT_FALSE(outcome.interrupted);
+  const std::vector<CsvRow> rows =
+      ReadCsvFile((temp.path() / "reports" / "cost_allocation.csv").string());
+  ASSERT_GE(rows.size(), 3u);
+  const double t1 = std::stod(rows[1].fields[2]), t2 = std::stod(rows[2].fields[2]);
+  EXPECT_EQ(rows[1].fields.back(), "verified") << outcome.summary;
+  const double ratio = t1 / t2;
+  // The closed form's ratio carries the g's error: each mean square from
+  // 10000 samples has a relative SE of 1/sqrt(10000) = 1 %, the ratio g2/g1
+  // 1.4 %, its cube root 0.47 %. The optimiser's ratio rests on the
+  // surrogate's slopes, fitted to conformance differences between CRN runs
+  // of 3000 samples: the axial design points differ by about 20 points of
+  // conformance with a paired SE of about sqrt(0.2 / 3000) = 0.8 points (a
+  // fifth of the samples flip), 4 % on each slope, 5.7 % on their ratio and
+  // 1.9 % on its cube root. Together 2 %; three of them: 6 %.
+  const double tolerance = 0.06;
+  EXPECT_NEAR(ratio / closed_form_ratio, 1.0, tolerance)
+      << "t1 " << t1 << " t2 " << t2 << " g1 " << g1 << " g2 " << g2 << "\n"
+      << outcome.summary;
+  // The constraint is active: the verified lower bound sits on the target,
+  // not far above it (within two interval half-widths, 2 x 1.96 x 0.55).
+  const double lower_bound = std::stod(rows[5 + 1].fields[3]);
+  EXPECT_GE(lower_bound, 90.0);
+  EXPECT_LE(lower_bound, 90.0 + 2.2) << outcome.summary;
+}
+
+// The known-answer study's text up to its allocation section, then `section`.
+std::string WithAllocation(const std::string& section) {
+  const std::string text = KnownAnswerStudy(10, 2);
+  return text.substr(0, text.find("allocation:\n")) + section;
+}
+
+TEST(CostAllocationStudy, ReportsAreIdenticalForOneAndTwoThreads) {
+  testing::TempDirectory temp("posebudget");
+  const fs::path file = temp.path() / "allocation.yaml";
+  WriteWholeFile(file, KnownAnswerStudy(150, 2));
+  std::vector<std::string> first;
+  for (const int threads : {1, 2}) {
+    const fs::path out = temp.path() / ("t" + std::to_string(threads));
+    const auto result = testing::RunPosebudget("run " + file.string() + " --quiet --threads " +
+                                               std::to_string(threads) + " --out " + out.string());
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    std::vector<std::string> reports;
+    for (const char* name : {"cost_allocation.csv", "cost_allocation_search.csv", "summary.csv"}) {
+      reports.push_back(testing::ReadWholeFile(out / name));
+    }
+    if (first.empty()) {
+      first = reports;
+    } else {
+      EXPECT_EQ(reports, first);
+    }
+  }
+  // 5 design runs + at most 2 steps + the fresh run, all listed.
+  const std::vector<CsvRow> search =
+      ReadCsvFile((temp.path() / "t1" / "cost_allocation_search.csv").string());
+  EXPECT_GE(search.size(), 1u + 5 + 1);
+  EXPECT_LE(search.size(), 1u + 5 + 2 + 1);
+  EXPECT_EQ(search.back().fields[1], "verification");
+}
+
+TEST(CostAllocationStudy, BadParametersAreRejectedBeforeAnyWork) {
+  testing::TempDirectory temp("posebudget");
+  const fs::path file = temp.path() / "study.yaml";
+  const auto expect_rejected = [&](const std::string& section, const std::string& expected) {
+    WriteWholeFile(file, WithAllocation(section));
+    for (const std::string command : {"validate ", "run --quiet "}) {
+      const auto result = testing::RunPosebudget(command + file.string(), temp.path().string());
+      EXPECT_EQ(result.exit_code, 2) << command << result.err;
+      EXPECT_NE(result.err.find(expected), std::string::npos)
+          << "expected '" << expected << "' in:\n"
+          << result.err;
+      EXPECT_FALSE(fs::exists(temp.path() / "reports")) << "work was done before validation";
+    }
+  };
+  const std::string target = "  target: {conformance_pct: 90}\n";
+  const std::string head = "allocation:\n  parameters:\n";
+  // The allocation section starts on line 18.
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.05, 0.01], "
+                      "cost: {reciprocal: {b: 1}}}\n" +
+                      target,
+                  "study.yaml:20:55: allocation.parameters[0].bounds: expected [lower, upper] "
+                  "with lower < upper");
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0, 0.05], "
+                      "cost: {reciprocal: {b: 1}}}\n" +
+                      target,
+                  "allocation.parameters[0].bounds: a reciprocal cost a + b/t needs a lower "
+                  "bound > 0");
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
+                      "cost: {reciprocal: {b: 1}, table: [[0, 1], [1, 0]]}}\n" +
+                      target,
+                  "allocation.parameters[0].cost: expected exactly one cost model");
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
+                      "cost: {table: [[0, 1], [0.5, 0], [0.4, 0]]}}\n" +
+                      target,
+                  "allocation.parameters[0].cost.table: the values must increase");
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma, bounds: [0.01, 0.05], "
+                      "cost: {reciprocal: {b: 1}}}\n" +
+                      target,
+                  "allocation.parameters[0].path: the path 'errors.tracker.in_situ_sigma' does "
+                  "not exist");
+  expect_rejected(head +
+                      "    - {path: compensation.max_iterations, bounds: [1, 20], integer: true, "
+                      "cost: {exponential: {b: 1, c: 1}}}\n" +
+                      target,
+                  "compensation.max_iterations: expected an integer in [0, 15], got '20' "
+                  "(allocation: every parameter at its upper bound)");
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
+                      "cost: {reciprocal: {b: 1}}}\n",
+                  "allocation.target: missing required key");
+}
+
+}  // namespace
+}  // namespace posebudget
