@@ -13,7 +13,7 @@ study:
   name: allocation
   type: allocation
   description: cheapest reference-hole tolerance, tracker class and delta_p for 99 % conformance
-  samples: 2000
+  samples: 4000
   seed: 20261213
 robot: ../configs/robots/kuka_kr500_r2830.yaml
 tracker: ../configs/trackers/leica_at500.yaml
@@ -43,4 +43,4 @@ allocation:
     max_steps: 10
     initial_radius: 0.25        # of each parameter's range
     min_radius: 0.02
-    verification_samples: 4000  # the fresh run, seed + 1
+    verification_samples: 8000  # the fresh run, seed + 1

@@ -209,6 +209,7 @@ struct Evaluation {
   std::uint64_t seed = 0;
   std::int64_t samples = 0;
   double conformance_pct = 0.0, ci_lo = 0.0, ci_hi = 0.0, standard_error_pct = 0.0;
+  double margin_pct = 0.0;  // what ci_lo must clear beyond the target
   std::int64_t attempts = 0, conforming = 0;
   double mean_iterations = 0.0, mean_iterations_ci_lo = 0.0, mean_iterations_ci_hi = 0.0;
   double parameter_cost = 0.0, cycle_cost = 0.0, total_cost = 0.0;
@@ -221,7 +222,7 @@ struct Evaluation {
 
 // Mean and normal interval of per-sample means (the sample is the unit of
 // independence).
-void MeanInterval(const std::vector<double>& means, double z, double* mean, double* se) {
+void MeanInterval(const std::vector<double>& means, double* mean, double* se) {
   double sum = 0.0, sum_squares = 0.0;
   std::int64_t n = 0;
   for (const double m : means) {
@@ -234,7 +235,6 @@ void MeanInterval(const std::vector<double>& means, double z, double* mean, doub
   const double variance =
       n > 1 ? std::max(0.0, (sum_squares - sum * sum / static_cast<double>(n)) / (n - 1)) : 0.0;
   *se = n > 0 ? std::sqrt(variance / static_cast<double>(n)) : 0.0;
-  (void)z;
 }
 
 std::string NloptStatus(nlopt::result result) {
@@ -261,6 +261,9 @@ class AllocationSearch {
   AllocationSearch(const Study& study, StudyProgress& progress)
       : study_(study), settings_(study.allocation), progress_(progress) {
     z_ = TwoSidedNormalZ(settings_.confidence);
+    const std::int64_t fresh =
+        settings_.verification_samples > 0 ? settings_.verification_samples : study.samples;
+    fresh_factor_ = std::sqrt(static_cast<double>(study.samples) / static_cast<double>(fresh));
   }
 
   std::vector<double> Values(const std::vector<double>& x) const {
@@ -312,7 +315,7 @@ class AllocationSearch {
     VariantResult result = RunStudyVariant(point, samples, {ConformingPct(point.spec)}, progress_);
     const int holes = static_cast<int>(point.cell.workpiece.drill_holes.size());
     double se = 0.0;
-    MeanInterval(SampleMeans(result.values[0], holes), z_, &e.conformance_pct, &se);
+    MeanInterval(SampleMeans(result.values[0], holes), &e.conformance_pct, &se);
     e.standard_error_pct = se;
     e.ci_lo = e.conformance_pct - z_ * se;
     e.ci_hi = e.conformance_pct + z_ * se;
@@ -325,7 +328,12 @@ class AllocationSearch {
     e.parameter_cost = ParameterCost(e.values);
     e.cycle_cost = settings_.cost_per_iteration * e.mean_iterations;
     e.total_cost = e.parameter_cost + e.cycle_cost;
-    e.meets_target = e.ci_lo >= settings_.conformance_pct;
+    // A search run must clear the target by the half-width the fresh run's
+    // interval will have (z SE scaled to its sample count), so that the
+    // fresh run confirms a point that truly meets the target with high
+    // probability; the fresh run itself is held to the target alone.
+    e.margin_pct = role == "verification" ? 0.0 : z_ * se * fresh_factor_;
+    e.meets_target = e.ci_lo >= settings_.conformance_pct + e.margin_pct;
     e.statistics = std::move(result.statistics);
     ++runs_;
     samples_ += samples;
@@ -350,8 +358,8 @@ class AllocationSearch {
       // tolerances for a Gaussian error (see VarianceIndex); weighted by its
       // inverse binomial variance (q kept off 0 and 1 by half a hole).
       const double n = static_cast<double>(std::max<std::int64_t>(e.attempts, 1));
-      const double q = std::clamp(static_cast<double>(e.attempts - e.conforming) / n, 0.5 / n,
-                                  1.0 - 0.5 / n);
+      const double q =
+          std::clamp(static_cast<double>(e.attempts - e.conforming) / n, 0.5 / n, 1.0 - 0.5 / n);
       const double lq = std::log(q);
       const double dy_dq = 1.0 / (q * lq * lq);
       const double w = locality / (dy_dq * dy_dq * q * (1 - q) / n);
@@ -392,7 +400,7 @@ class AllocationSearch {
   // The surrogate's cheapest point within the trust region that meets
   // `required_pct`; `status` says how NLopt ended.
   std::vector<double> Step(const std::vector<double>& centre, double radius, double required_pct,
-                           std::string* status) const {
+                           std::string* status) {
     const unsigned n = static_cast<unsigned>(centre.size());
     nlopt::opt opt(nlopt::LN_COBYLA, n);
     std::vector<double> lo(n), hi(n);
@@ -407,13 +415,13 @@ class AllocationSearch {
         [](const std::vector<double>& x, std::vector<double>&, void* self) {
           return static_cast<const AllocationSearch*>(self)->SurrogateCost(x);
         },
-        const_cast<AllocationSearch*>(this));
+        this);
     opt.add_inequality_constraint(
         [](const std::vector<double>& x, std::vector<double>&, void* self) {
           const auto* s = static_cast<const AllocationSearch*>(self);
           return s->SurrogateIndex(x) - s->required_index_;
         },
-        const_cast<AllocationSearch*>(this), 1e-9);
+        this, 1e-9);
     opt.set_xtol_abs(1e-6);
     opt.set_maxeval(5000);
     opt.set_initial_step(std::max(1e-3, radius / 2));
@@ -441,14 +449,16 @@ class AllocationSearch {
   int runs() const { return runs_; }
   std::int64_t samples() const { return samples_; }
   double z() const { return z_; }
+  double fresh_factor() const { return fresh_factor_; }
 
  private:
   const Study& study_;
   const AllocationSettings& settings_;
   StudyProgress& progress_;
   double z_ = 1.96;
+  double fresh_factor_ = 1.0;
   Eigen::VectorXd index_, iterations_;
-  mutable double required_index_ = 0.0;
+  double required_index_ = 0.0;
   int runs_ = 0;
   std::int64_t samples_ = 0;
 };
@@ -529,8 +539,10 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
     ++steps;
     search.Fit(runs, centre, radius);
     // The surrogate aims at the target plus the interval's half-width at
-    // the centre, so that a verified point's lower bound lands on it.
-    const double required = target + search.z() * runs[best].standard_error_pct;
+    // the centre plus the fresh-run margin, so that a verified point's lower
+    // bound lands on what it must clear.
+    const double required =
+        target + search.z() * runs[best].standard_error_pct * (1.0 + search.fresh_factor());
     std::string status;
     const std::vector<double> x = search.Step(centre, radius, required, &status);
     if (SamePoint(search.Values(x), search.Values(centre))) {
@@ -556,11 +568,12 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
       centre = runs[best].x;
       radius = std::min(2.0 * radius, 0.5);
       // A feasible step that barely moves or barely saves ends the search.
-      if (was_feasible && (move < settings.min_radius ||
-                           previous_cost - runs[best].total_cost <
-                               kCostTolerance * std::abs(previous_cost))) {
-        convergence = "converged: the last accepted step moved less than min_radius or saved "
-                      "less than 0.1 % of the cost";
+      if (was_feasible &&
+          (move < settings.min_radius ||
+           previous_cost - runs[best].total_cost < kCostTolerance * std::abs(previous_cost))) {
+        convergence =
+            "converged: the last accepted step moved less than min_radius or saved "
+            "less than 0.1 % of the cost";
         break;
       }
     } else {
@@ -607,8 +620,6 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
           .Number(p.cost.Cost(fresh.values[j]));
       csv.Text(status).EndRow();
     }
-    const double iterations_se = 0.0;
-    (void)iterations_se;
     csv.Text("mean_iterations_per_hole")
         .Text("cycle_time")
         .Number(fresh.mean_iterations)
@@ -651,9 +662,10 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
     CsvWriter csv(writer.Open("cost_allocation_search.csv"));
     std::vector<std::string> header = {"run", "role", "seed", "samples"};
     for (const AllocationParameter& p : settings.parameters) header.push_back(ColumnName(p.path));
-    for (const char* c : {"parameter_cost", "mean_iterations", "cycle_cost", "total_cost",
-                          "holes_conformance_pct", "conformance_ci_lo", "conformance_ci_hi",
-                          "meets_target", "trust_radius", "decision", "optimizer"}) {
+    for (const char* c :
+         {"parameter_cost", "mean_iterations", "cycle_cost", "total_cost", "holes_conformance_pct",
+          "conformance_ci_lo", "conformance_ci_hi", "required_ci_lo", "meets_target",
+          "trust_radius", "decision", "optimizer"}) {
       header.push_back(c);
     }
     csv.Header(header);
@@ -670,7 +682,8 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
           .Number(e.cycle_cost)
           .Number(e.total_cost);
       csv.Number(e.conformance_pct).Number(e.ci_lo).Number(e.ci_hi);
-      csv.Text(e.meets_target ? "true" : "false")
+      csv.Number(target + e.margin_pct)
+          .Text(e.meets_target ? "true" : "false")
           .Number(e.radius)
           .Text(e.decision)
           .Text(e.optimizer);

@@ -9,16 +9,18 @@
 // or above the target at the lower end of its confidence interval.
 //
 // Under common random numbers that conformance is a step function of the
-// parameters, useless to a gradient or simplex. The search therefore fits a
-// smooth surrogate to full Monte Carlo runs on common random numbers (a
-// logistic model of the conformance in the squared parameters, which is the
-// exact form when the drilled error is Gaussian with a variance linear in
-// the squared tolerances, and a linear model of the corrections), weighted
-// towards the current point; NLopt's COBYLA minimises the cost on it within
-// a trust region; every proposed step is verified by a Monte Carlo run and
-// accepted only if that run meets the target and costs less. The final
-// allocation is run once more on fresh samples (seed + 1) and reported with
-// its interval.
+// parameters, useless to a gradient or simplex. The search therefore fits
+// smooth surrogates to full Monte Carlo runs on common random numbers,
+// weighted towards the current point: the conformance c enters as the index
+// y = -1 / ln(1 - c), which for a 2-D Gaussian error of mean square S and a
+// limit L is exactly S / L^2 (c = 1 - exp(-L^2 / S)), fitted linear in the
+// squared parameters (the drilled-error variance is linear in the squared
+// tolerances where the chain is linear); the mean corrections per hole are
+// fitted linear in the same terms. NLopt's COBYLA minimises the cost on
+// them within a trust region, every proposed step is verified by a Monte
+// Carlo run and accepted only if that run meets the target and costs less.
+// The final allocation is run once more on fresh samples (seed + 1) and
+// reported with its interval.
 #pragma once
 
 #include "study/variant_runs.h"

@@ -117,6 +117,26 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
                                                    run.result.values[corrections_value], holes,
                                                    confidence));
   }
+  // Conformance of the holes accepted at the first look (no correction)
+  // and of those the loop corrected: what the stop rule does to the yield.
+  struct Split {
+    double first_look_pct = 0.0, corrected_pct = 0.0;
+  };
+  std::vector<Split> split;
+  for (const ScenarioRun& run : runs) {
+    const std::vector<double>& conforming = run.result.values[conforming_value];
+    const std::vector<double>& corrections = run.result.values[corrections_value];
+    std::int64_t n[2] = {0, 0};
+    double sum[2] = {0.0, 0.0};
+    for (std::size_t i = 0; i < corrections.size(); ++i) {
+      if (std::isnan(corrections[i])) continue;  // not drilled
+      const int corrected = corrections[i] > 0 ? 1 : 0;
+      ++n[corrected];
+      sum[corrected] += conforming[i];
+    }
+    split.push_back({n[0] > 0 ? sum[0] / static_cast<double>(n[0]) : 0.0,
+                     n[1] > 0 ? sum[1] / static_cast<double>(n[1]) : 0.0});
+  }
   std::vector<std::vector<QuantileDifference>> p95_diff(runs.size());
   std::ostringstream scenarios_csv, holes_csv;
   {
@@ -148,6 +168,8 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
                 "mean_iterations_diff_ci_lo",
                 "mean_iterations_diff_ci_hi",
                 "first_look_pct",
+                "first_look_conformance_pct",
+                "corrected_conformance_pct",
                 "not_converged_pct"});
     for (std::size_t s = 0; s < runs.size(); ++s) {
       const RunStatistics& st = runs[s].result.statistics;
@@ -208,6 +230,7 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
         Interval(csv, iterations_diff[s].paired);
         csv.Number(
             Pct(st.converged_after().empty() ? 0 : st.converged_after()[0], counts.attempts));
+        csv.Number(split[s].first_look_pct).Number(split[s].corrected_pct);
         csv.Number(Pct(counts.not_converged, counts.attempts));
         csv.EndRow();
       }

@@ -130,11 +130,14 @@ TEST(CostAllocationStudy, ReciprocalCostsMeetTheLagrangeClosedForm) {
   EXPECT_NEAR(ratio / closed_form_ratio, 1.0, tolerance)
       << "t1 " << t1 << " t2 " << t2 << " g1 " << g1 << " g2 " << g2 << "\n"
       << outcome.summary;
-  // The constraint is active: the verified lower bound sits on the target,
-  // not far above it (within two interval half-widths, 2 x 1.96 x 0.55).
-  const double lower_bound = std::stod(rows[5 + 1].fields[3]);
-  EXPECT_GE(lower_bound, 90.0);
-  EXPECT_LE(lower_bound, 90.0 + 2.2) << outcome.summary;
+  // The constraint is active: the search's lower bound clears the target by
+  // the fresh run's half-width (1.96 x 0.47 to 0.52 points at 3000 samples at
+  // 91 to 93 %) and is not far above that (within one more, plus the trust
+  // region's last step).
+  const double lower_bound = std::stod(rows[6].fields[3]);
+  EXPECT_EQ(rows[6].fields[0], "holes_conformance_pct_search_seed_11");
+  EXPECT_GE(lower_bound, 90.0 + 0.9);
+  EXPECT_LE(lower_bound, 90.0 + 3.3) << outcome.summary;
 }
 
 // The known-answer study's text up to its allocation section, then `section`.
