@@ -198,4 +198,76 @@ QuantileDifference PairedQuantileDifference(const std::vector<double>& x,
   return out;
 }
 
+std::vector<QuantileDifference> PairedQuantileDifferences(const std::vector<double>& x,
+                                                          const std::vector<double>& y,
+                                                          const std::vector<double>& ps,
+                                                          int resamples, double confidence,
+                                                          std::uint64_t seed, int cluster_size) {
+  Check(x.size() == y.size(), "x.size() == y.size()");
+  Check(!x.empty(), "at least one pair");
+  Check(cluster_size >= 1 && x.size() % static_cast<std::size_t>(cluster_size) == 0,
+        "size a multiple of cluster_size >= 1");
+  for (const double p : ps) Check(p >= 0.0 && p <= 1.0, "0 <= p <= 1");
+  Check(resamples >= 1, "resamples >= 1");
+  Check(confidence > 0.0 && confidence < 1.0, "0 < confidence < 1");
+  const auto infinite = [](double v) { return std::isinf(v); };
+  Check(std::none_of(x.begin(), x.end(), infinite) && std::none_of(y.begin(), y.end(), infinite),
+        "no infinite value");
+  const auto finite = [](double v) { return std::isfinite(v); };
+  Check(std::any_of(x.begin(), x.end(), finite) && std::any_of(y.begin(), y.end(), finite),
+        "each variant has a finite value");
+
+  const std::size_t n = x.size();
+  const std::size_t size = static_cast<std::size_t>(cluster_size);
+  const std::size_t clusters = n / size;
+  const std::size_t count = ps.size();
+  std::vector<QuantileDifference> out(count);
+  {
+    std::vector<double> xs(x), ys(y);
+    for (std::size_t q = 0; q < count; ++q) {
+      out[q].resamples = resamples;
+      out[q].confidence = confidence;
+      out[q].quantile_x = EmpiricalQuantile(xs, ps[q]);
+      out[q].quantile_y = EmpiricalQuantile(ys, ps[q]);
+      out[q].estimate = out[q].quantile_y - out[q].quantile_x;
+    }
+  }
+  // replicates[q * resamples + r]
+  std::vector<double> replicates(count * static_cast<std::size_t>(resamples));
+  std::vector<double> xs, ys;
+#pragma omp parallel for schedule(dynamic, 4) firstprivate(xs, ys)
+  for (int r = 0; r < resamples; ++r) {
+    RandomStream stream(seed, kPairedBootstrapStreamId, static_cast<std::uint64_t>(r));
+    xs.resize(n);
+    ys.resize(n);
+    for (std::size_t draw = 0; draw < clusters; ++draw) {
+      const std::size_t j = DrawIndex(stream, clusters);
+      for (std::size_t k = 0; k < size; ++k) {
+        xs[draw * size + k] = x[j * size + k];
+        ys[draw * size + k] = y[j * size + k];
+      }
+    }
+    // Each quantile of the same replicate: nth_element leaves the array
+    // partitioned, which only speeds up the next one.
+    for (std::size_t q = 0; q < count; ++q) {
+      replicates[q * static_cast<std::size_t>(resamples) + static_cast<std::size_t>(r)] =
+          EmpiricalQuantile(ys, ps[q]) - EmpiricalQuantile(xs, ps[q]);
+    }
+  }
+  const double lo = 0.5 * (1.0 - confidence), hi = 0.5 * (1.0 + confidence);
+  for (std::size_t q = 0; q < count; ++q) {
+    std::vector<double> paired(
+        replicates.begin() + static_cast<std::ptrdiff_t>(q * resamples),
+        replicates.begin() + static_cast<std::ptrdiff_t>((q + 1) * resamples));
+    paired.erase(
+        std::remove_if(paired.begin(), paired.end(), [](double v) { return std::isnan(v); }),
+        paired.end());
+    if (paired.empty()) paired.push_back(out[q].estimate);
+    std::sort(paired.begin(), paired.end());
+    out[q].ci_lo = PercentileOfSorted(paired, lo);
+    out[q].ci_hi = PercentileOfSorted(paired, hi);
+  }
+  return out;
+}
+
 }  // namespace posebudget

@@ -207,20 +207,20 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
         const bool comparable =
             stat.count() > 0 &&
             runs[0].result.statistics.Panel(Stage::kCompensated, metric).count() > 0;
-        for (const double p : {0.95, 0.99}) {
-          if (!comparable) {
+        // Per (sample, hole) values, bootstrapped by whole samples; the
+        // reference against itself is exactly 0.
+        std::vector<QuantileDifference> d(2);
+        if (comparable && s > 0) {
+          d = PairedQuantileDifferences(runs[0].result.values[m], runs[s].result.values[m],
+                                        {0.95, 0.99}, resamples, confidence, study.seed, holes);
+        }
+        if (comparable) p95_diff[s].push_back(d[0]);
+        for (const QuantileDifference& q : d) {
+          if (comparable) {
+            csv.Number(q.estimate).Number(q.ci_lo).Number(q.ci_hi);
+          } else {
             csv.Empty().Empty().Empty();
-            continue;
           }
-          // Per (sample, hole) values, bootstrapped by whole samples; the
-          // reference against itself is exactly 0.
-          QuantileDifference d;
-          if (s > 0) {
-            d = PairedQuantileDifference(runs[0].result.values[m], runs[s].result.values[m], p,
-                                         resamples, confidence, study.seed, holes);
-          }
-          if (p == 0.95) p95_diff[s].push_back(d);
-          csv.Number(d.estimate).Number(d.ci_lo).Number(d.ci_hi);
         }
         csv.Number(Pct(counts.conforming, counts.attempts));
         Interval(csv, conformance_diff[s].paired);

@@ -216,5 +216,31 @@ TEST(PairedQuantileDifference, RejectsBadInput) {
   EXPECT_THROW(PairedQuantileDifference({}, {}, 0.95, 10, 0.95, 1), std::invalid_argument);
 }
 
+// Several quantiles from one set of replicates give exactly the paired
+// intervals of one call per quantile (the same draws), with clusters and
+// missing values.
+TEST(PairedQuantileDifferences, EqualOneCallPerQuantile) {
+  const int cluster = 5;
+  std::vector<double> x(600), y(600);
+  RandomStream stream(8, 0, 0);
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    const Pair p = CorrelatedPair(stream, 0.7, 0.2);
+    x[j] = p.x;
+    y[j] = j % 37 == 0 ? std::nan("") : p.y;
+  }
+  const std::vector<double> ps = {0.5, 0.95, 0.99};
+  const std::vector<QuantileDifference> all =
+      PairedQuantileDifferences(x, y, ps, 120, 0.9, 17, cluster);
+  ASSERT_EQ(all.size(), ps.size());
+  for (std::size_t q = 0; q < ps.size(); ++q) {
+    const QuantileDifference one = PairedQuantileDifference(x, y, ps[q], 120, 0.9, 17, cluster);
+    EXPECT_EQ(all[q].estimate, one.estimate) << ps[q];
+    EXPECT_EQ(all[q].quantile_x, one.quantile_x) << ps[q];
+    EXPECT_EQ(all[q].ci_lo, one.ci_lo) << ps[q];
+    EXPECT_EQ(all[q].ci_hi, one.ci_hi) << ps[q];
+  }
+  EXPECT_THROW(PairedQuantileDifferences(x, y, {0.5, 1.5}, 10, 0.9, 1), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace posebudget
