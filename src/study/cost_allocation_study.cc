@@ -334,7 +334,8 @@ class AllocationSearch {
     // probability; the fresh run itself is held to the target alone.
     e.margin_pct = role == "verification" ? 0.0 : z_ * se * fresh_factor_;
     e.meets_target = e.ci_lo >= settings_.conformance_pct + e.margin_pct;
-    e.statistics = std::move(result.statistics);
+    // Only the fresh run's statistics are reported (summary.csv, ...).
+    if (role == "verification") e.statistics = std::move(result.statistics);
     ++runs_;
     samples_ += samples;
     return e;

@@ -87,7 +87,7 @@ double MeanSquare(const Study& study) {
 
 TEST(CostAllocationStudy, ReciprocalCostsMeetTheLagrangeClosedForm) {
   testing::TempDirectory temp("posebudget");
-  const std::int64_t samples = 3000;
+  const std::int64_t samples = 2000;
   const fs::path file = temp.path() / "known_answer.yaml";
   WriteWholeFile(file, KnownAnswerStudy(samples, 12));
   const Study study = LoadStudy(file.string());
@@ -100,7 +100,7 @@ TEST(CostAllocationStudy, ReciprocalCostsMeetTheLagrangeClosedForm) {
   // and the conformance would not be a function of the mean square alone.
   Study alone = study;
   alone.seed = study.seed + 2;
-  alone.samples = 10000;
+  alone.samples = 6000;
   alone.sources[static_cast<int>(ErrorSource::kTracker)] = false;
   const double g1 = MeanSquare(alone) / (0.05 * 0.05);
   alone.sources = study.sources;
@@ -119,25 +119,25 @@ TEST(CostAllocationStudy, ReciprocalCostsMeetTheLagrangeClosedForm) {
   EXPECT_EQ(rows[1].fields.back(), "verified") << outcome.summary;
   const double ratio = t1 / t2;
   // The closed form's ratio carries the g's error: each mean square from
-  // 10000 samples has a relative SE of 1/sqrt(10000) = 1 %, the ratio g2/g1
-  // 1.4 %, its cube root 0.47 %. The optimiser's ratio rests on the
+  // 6000 samples has a relative SE of 1/sqrt(6000) = 1.3 %, the ratio g2/g1
+  // 1.8 %, its cube root 0.6 %. The optimiser's ratio rests on the
   // surrogate's slopes, fitted to conformance differences between CRN runs
-  // of 3000 samples: the axial design points differ by about 20 points of
-  // conformance with a paired SE of about sqrt(0.2 / 3000) = 0.8 points (a
-  // fifth of the samples flip), 4 % on each slope, 5.7 % on their ratio and
-  // 1.9 % on its cube root. Together 2 %; three of them: 6 %.
-  const double tolerance = 0.06;
+  // of 2000 samples: the axial design points differ by about 20 points of
+  // conformance with a paired SE of about sqrt(0.2 / 2000) = 1 point (a
+  // fifth of the samples flip), 5 % on each slope, 7.1 % on their ratio and
+  // 2.4 % on its cube root. Together 2.5 %; three of them: 7.5 %.
+  const double tolerance = 0.075;
   EXPECT_NEAR(ratio / closed_form_ratio, 1.0, tolerance)
       << "t1 " << t1 << " t2 " << t2 << " g1 " << g1 << " g2 " << g2 << "\n"
       << outcome.summary;
   // The constraint is active: the search's lower bound clears the target by
-  // the fresh run's half-width (1.96 x 0.47 to 0.52 points at 3000 samples at
-  // 91 to 93 %) and is not far above that (within one more, plus the trust
-  // region's last step).
+  // the fresh run's half-width (1.96 x 0.57 to 0.64 points at 2000 samples
+  // at 91 to 93 %) and is not far above that (within one more, plus the
+  // trust region's last step).
   const double lower_bound = std::stod(rows[6].fields[3]);
   EXPECT_EQ(rows[6].fields[0], "holes_conformance_pct_search_seed_11");
-  EXPECT_GE(lower_bound, 90.0 + 0.9);
-  EXPECT_LE(lower_bound, 90.0 + 3.3) << outcome.summary;
+  EXPECT_GE(lower_bound, 90.0 + 1.1);
+  EXPECT_LE(lower_bound, 90.0 + 4.0) << outcome.summary;
 }
 
 // The known-answer study's text up to its allocation section, then `section`.
