@@ -15,10 +15,10 @@ const std::vector<Metric> kDefaultScenarioMetrics = {Metric::kPositionInplane,
 
 // What each scenario's run collects per (sample, hole): the metrics, then
 // the conformance indicator and the corrections.
-std::vector<HoleValue> ScenarioValues(const Study& study) {
+std::vector<HoleValue> ScenarioValues(const std::vector<Metric>& metrics, const Study& variant) {
   std::vector<HoleValue> values;
-  for (const Metric m : study.scenarios.metrics) values.push_back(CompensatedMetric(m));
-  values.push_back(ConformingPct(study.spec));
+  for (const Metric m : metrics) values.push_back(CompensatedMetric(m));
+  values.push_back(ConformingPct(variant.spec));
   values.push_back(Corrections());
   return values;
 }
@@ -65,7 +65,18 @@ void ReadScenarioSettings(const ConfigReader& r, const Study& study, ScenarioSet
     }
     settings->variants.push_back(variant);
     // Validated now, as a sweep point is: the whole study read again.
-    ReadScenarioStudy(study, settings->variants.size() - 1);
+    const Study read = ReadScenarioStudy(study, settings->variants.size() - 1);
+    // Paired differences and the per-hole map compare hole by hole.
+    const auto& own = study.cell.workpiece.drill_holes;
+    const auto& theirs = read.cell.workpiece.drill_holes;
+    bool same = own.size() == theirs.size();
+    for (std::size_t h = 0; same && h < own.size(); ++h) same = own[h].id == theirs[h].id;
+    if (!same) {
+      v.Fail(v.Has("override") ? "override" : "name",
+             "a scenario must keep the study's drill holes (the same ids in the same order): its "
+             "figures are compared with the first scenario's hole by hole (scenario '" +
+                 variant.name + "')");
+    }
   });
   if (settings->variants.empty()) r.Fail("variants", "at least one scenario is needed");
 }
@@ -96,7 +107,8 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
   std::vector<ScenarioRun> runs;
   for (std::size_t s = 0; s < settings.variants.size() && !progress.interrupted(); ++s) {
     Study variant = ReadScenarioStudy(study, s);
-    VariantResult result = RunStudyVariant(variant, study.samples, ScenarioValues(study), progress);
+    VariantResult result = RunStudyVariant(variant, study.samples,
+                                           ScenarioValues(settings.metrics, variant), progress);
     runs.push_back(ScenarioRun{std::move(variant), std::move(result)});
   }
   StudyOutcome outcome;

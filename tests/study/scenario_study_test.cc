@@ -155,6 +155,12 @@ TEST_F(ScenarioStudyTest, BadOverridesNameTheScenarioAndThePlace) {
   ExpectRejected(with("    - name: reseeded\n      override: {study: {seed: 3}}\n"),
                  {"study.yaml:13:25: scenarios.variants[1].override.study: the study section "
                   "cannot be overridden"});
+  ExpectRejected(with("    - name: other_panel\n"
+                      "      override: {workpiece: {drill_holes: [{id: H1, position_mm: [0, 0, 0], "
+                      "normal: [0, 0, -1], x_axis: [0, -1, 0]}]}}\n"),
+                 {"study.yaml:13:17: scenarios.variants[1].override: a scenario must keep the "
+                  "study's drill holes",
+                  "(scenario 'other_panel')"});
   ExpectRejected(with("    - {name: reference}\n"),
                  {"study.yaml:12:14: scenarios.variants[1].name: duplicate scenario name"});
   ExpectRejected(Study("scenarios", 10, ""),
