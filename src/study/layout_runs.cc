@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "geometry/rigid_fit_covariance.h"
-#include "statistics/exact_moments.h"
 #include "study/reports.h"
 
 namespace posebudget {
@@ -137,26 +136,7 @@ LayoutDifference CompareLayouts(const std::vector<double>& x, const std::vector<
     d.p95.quantile_x = d.p95.quantile_y = d.p95.estimate = d.p95.ci_lo = d.p95.ci_hi = kUnknown;
     d.p95.unpaired_ci_lo = d.p95.unpaired_ci_hi = kUnknown;
   }
-  // The mean difference uses exact sums: unknown when a value is beyond
-  // their range.
-  const auto in_range = [](double v) { return std::abs(v) < ExactMoments::kMaxAbsValue; };
-  PairedDifference mean_difference;
-  bool exact = true;
-  const std::vector<double> mx = SampleMeans(x, holes), my = SampleMeans(y, holes);
-  for (std::size_t i = 0; i < mx.size(); ++i) {
-    if (std::isnan(mx[i]) || std::isnan(my[i])) continue;
-    if (!in_range(mx[i]) || !in_range(my[i]) || !in_range(my[i] - mx[i])) {
-      exact = false;
-      continue;
-    }
-    mean_difference.Add(mx[i], my[i]);
-  }
-  d.mean = mean_difference.Compare(confidence);
-  if (!exact) {
-    for (DifferenceInterval* i : {&d.mean.paired, &d.mean.unpaired}) {
-      i->estimate = i->standard_error = i->ci_lo = i->ci_hi = kUnknown;
-    }
-  }
+  d.mean = PairedMeanDifference(x, y, holes, confidence);
   return d;
 }
 

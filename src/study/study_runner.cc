@@ -5,9 +5,11 @@
 #include "io/number_format.h"
 #include "simulation/monte_carlo.h"
 #include "study/budget_study.h"
+#include "study/cost_allocation_study.h"
 #include "study/layout_optimisation_study.h"
 #include "study/layout_study.h"
 #include "study/reports.h"
+#include "study/scenario_study.h"
 #include "study/sweep_study.h"
 
 namespace posebudget {
@@ -107,6 +109,8 @@ std::int64_t TotalSamples(const Study& study) {
   if (study.type == StudyType::kLayouts) return LayoutSamples(study);
   if (study.type == StudyType::kSweep) return SweepSamples(study);
   if (study.type == StudyType::kLayoutOptimisation) return LayoutOptimisationSamples(study);
+  if (study.type == StudyType::kScenarios) return ScenarioSamples(study);
+  if (study.type == StudyType::kAllocation) return AllocationSamples(study);
   return study.precision.enabled() ? study.precision.max_samples : study.samples;
 }
 
@@ -124,6 +128,10 @@ StudyOutcome Dispatch(const Study& study, const StudyRunOptions& options) {
       return RunSweepStudy(study, options);
     case StudyType::kLayoutOptimisation:
       return RunLayoutOptimisationStudy(study, options);
+    case StudyType::kScenarios:
+      return RunScenarioStudy(study, options);
+    case StudyType::kAllocation:
+      return RunAllocationStudy(study, options);
   }
   throw std::logic_error("unknown study type");
 }
