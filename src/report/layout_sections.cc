@@ -84,7 +84,10 @@ std::vector<ReportSection> LayoutSections(const ReportContext& context) {
     std::optional<std::size_t> best;
     for (std::size_t r = 0; r < layouts.row_count(); ++r) {
       if (layouts.Cell(r, metric_c) != metric) continue;
-      if (!best || layouts.Number(r, diff_c) < layouts.Number(*best, diff_c)) best = r;
+      // An unknown difference (empty: no hole drilled) cannot be best.
+      const std::optional<double> diff = layouts.OptionalNumber(r, diff_c);
+      if (!diff) continue;
+      if (!best || *diff < *layouts.OptionalNumber(*best, diff_c)) best = r;
     }
     if (!best) continue;
     const std::string unit = " " + layouts.Cell(*best, unit_c);

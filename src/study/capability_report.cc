@@ -38,7 +38,9 @@ void WriteCapabilityCsv(const Study& study, const RunStatistics& statistics, std
     const std::int64_t n = c.moments.count();
     csv.Text(scope).Text(id).Text(CapabilityAxisName(axis)).Integer(n);
     if (n == 0) {
-      for (int k = 0; k < 13; ++k) csv.Empty();
+      // Every column after n but the flags: mean (4), std, lsl, usl, ppk,
+      // ppm (4).
+      for (std::size_t k = 4; k + 1 < header.size(); ++k) csv.Empty();
       csv.Text("").EndRow();
       return;
     }

@@ -108,7 +108,11 @@ TEST_F(ReportFolderTest, ADirectoryInTheWayIsReplacedWithTheWholeSet) {
   const ReportSet expected = Reference(2);
   const ReportSet written = ReadSet(out);
   EXPECT_EQ(CsvPart(written), CsvPart(expected));
-  EXPECT_EQ(written.size(), 5u);
+  // The same files as a fresh run writes: nothing of the old set survives.
+  std::vector<std::string> written_names, expected_names;
+  for (const auto& entry : written) written_names.push_back(entry.first);
+  for (const auto& entry : expected) expected_names.push_back(entry.first);
+  EXPECT_EQ(written_names, expected_names);
   EXPECT_EQ(StrictJsonError(written.at("manifest.json")), "");
   EXPECT_TRUE(Temporaries(directory_).empty());
 }
@@ -228,12 +232,12 @@ TEST_F(ReportFolderTest, AReadOnlyOrFullFileSystemIsAnEnvironmentError) {
       mount +
       "'\n"
       // Read-only: refused before any work.
-      "mount -t tmpfs -o ro,size=256k none \"$M\"\n" +
+      "mount -t tmpfs -o ro,size=4m none \"$M\"\n" +
       run +
       " --samples 50000000 --out \"$M/out\" 2>&1; echo \"ro=$?\"\n"
       "umount \"$M\"\n"
       // Full: refused before any work.
-      "mount -t tmpfs -o size=256k none \"$M\"\n"
+      "mount -t tmpfs -o size=4m none \"$M\"\n"
       "dd if=/dev/zero of=\"$M/fill\" bs=4k 2>/dev/null\n" +
       run +
       " --samples 50000000 --out \"$M/out\" 2>&1; echo \"full=$?\"\n"
@@ -241,7 +245,7 @@ TEST_F(ReportFolderTest, AReadOnlyOrFullFileSystemIsAnEnvironmentError) {
       "umount \"$M\"\n"
       // Almost full: the probe passes, the commit runs out of space. The
       // earlier set must stay whole.
-      "mount -t tmpfs -o size=256k none \"$M\"\n" +
+      "mount -t tmpfs -o size=4m none \"$M\"\n" +
       run +
       " --samples 4 --seed 11 --out \"$M/out\" >/dev/null 2>&1; echo \"first=$?\"\n"
       "cp -r \"$M/out\" '" +

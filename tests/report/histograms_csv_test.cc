@@ -68,9 +68,16 @@ TEST(HistogramsCsvTest, MergedBinsAreExactAndChartSized) {
     const double max = summary.Number(row, summary.RequireColumn("max"));
     EXPECT_LE(max, s.last_hi);
     if (const auto pct = summary.OptionalNumber(row, summary.RequireColumn("conformance_pct"))) {
+      // The percentage is printed to the digits its uncertainty justifies:
+      // half a unit of its last printed decimal, in values.
+      const std::string text = summary.Cell(row, summary.RequireColumn("conformance_pct"));
+      const std::size_t point = text.find('.');
+      const int decimals =
+          point == std::string::npos ? 0 : static_cast<int>(text.size() - point - 1);
+      const double rounding = 0.5 * std::pow(10.0, -decimals) * n / 100.0;
       const double within = *pct * n / 100.0;
-      EXPECT_LE(static_cast<double>(s.below_limit), within + 1e-6);
-      EXPECT_GE(static_cast<double>(s.touching_limit), within - 1e-6);
+      EXPECT_LE(static_cast<double>(s.below_limit), within + rounding + 1e-6);
+      EXPECT_GE(static_cast<double>(s.touching_limit), within - rounding - 1e-6);
     }
   }
 }
