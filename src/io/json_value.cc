@@ -1,5 +1,7 @@
 #include "io/json_value.h"
 
+#include "io/json_writer.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -113,26 +115,13 @@ JsonValue& JsonValue::Push(JsonValue value) {
 }
 
 std::string JsonQuote(const std::string& text) {
+  // JsonWriter's quoting (escapes, valid UTF-8), then the three characters
+  // that could close or open markup where the JSON sits inside a <script>.
+  const std::string quoted = JsonWriter::Quote(text);
   std::string out;
-  out.reserve(text.size() + 2);
-  out += '"';
-  for (const char c : text) {
+  out.reserve(quoted.size());
+  for (const char c : quoted) {
     switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
       case '<':
         out += "\\u003c";
         break;
@@ -143,16 +132,9 @@ std::string JsonQuote(const std::string& text) {
         out += "\\u0026";
         break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
-          out += buffer;
-        } else {
-          out += c;
-        }
+        out += c;
     }
   }
-  out += '"';
   return out;
 }
 
