@@ -20,17 +20,33 @@ using testing::WriteWholeFile;
 const std::string kSource = POSEBUDGET_SOURCE_DIR;
 const std::string kBaseline = kSource + "/studies/baseline.yaml";
 
+// The shipped studies/<name>.yaml with its pieces by absolute path; a
+// layouts study without its leave-one-out and move runs (they do not read
+// the overrides differently, and they are 80 of its 86 runs).
+std::string StudyText(const std::string& name) {
+  std::string text = ReadWholeFile(kSource + "/studies/" + name + ".yaml");
+  text = std::regex_replace(text, std::regex(R"(\.\./configs/)"), kSource + "/configs/");
+  text = std::regex_replace(text, std::regex(R"(leave_one_out: true)"), "leave_one_out: false");
+  text = std::regex_replace(text, std::regex(R"(move_step_mm: \d+)"), "move_step_mm: 0");
+  return text;
+}
+
 class OverridesTest : public ::testing::Test {
  protected:
-  // A copy of studies/<name>.yaml in the temporary folder, with its pieces
-  // by absolute path and study.samples / study.seed set in the file.
+  // StudyText(name) in the temporary folder, with study.samples and
+  // study.seed set in the file when given.
   fs::path StudyWithValues(const std::string& name, int samples, const std::string& seed) {
-    std::string text = ReadWholeFile(kSource + "/studies/" + name + ".yaml");
-    text = std::regex_replace(text, std::regex(R"(\.\./configs/)"), kSource + "/configs/");
-    text = std::regex_replace(text, std::regex(R"((\s)samples: \d+)"),
-                              "$1samples: " + std::to_string(samples));
-    text = std::regex_replace(text, std::regex(R"(seed: \d+)"), "seed: " + seed);
-    const fs::path path = directory_ / (name + "_edited.yaml");
+    std::string text = StudyText(name);
+    if (samples > 0) {
+      text = std::regex_replace(text, std::regex(R"((\s)samples: \d+)"),
+                                "$1samples: " + std::to_string(samples));
+    }
+    // The study section's seed comes first (a layout search has its own).
+    if (!seed.empty()) {
+      text = std::regex_replace(text, std::regex(R"(seed: \d+)"), "seed: " + seed,
+                                std::regex_constants::format_first_only);
+    }
+    const fs::path path = directory_ / (name + (samples > 0 ? "_edited" : "_copy") + ".yaml");
     WriteWholeFile(path, text);
     return path;
   }
@@ -49,29 +65,32 @@ class OverridesTest : public ::testing::Test {
 // The sweep used to re-read the study file for each point and drop both
 // flags. For every study type: the flags give byte-identical CSV reports to
 // the same values written in the file, and the manifest records them.
-TEST_F(OverridesTest, EveryStudyTypeHonoursSamplesAndSeed) {
-  for (const std::string type : {"baseline", "budget", "layouts", "sweep"}) {
-    SCOPED_TRACE(type);
-    const fs::path by_flag = directory_ / (type + "_flag");
-    const fs::path by_file = directory_ / (type + "_file");
-    const auto flagged =
-        RunPosebudget("run " + kSource + "/studies/" + type +
-                      ".yaml --samples 6 --seed 77 --quiet --out " + by_flag.string());
-    ASSERT_EQ(flagged.exit_code, 0) << flagged.err;
-    const auto edited = RunPosebudget("run " + StudyWithValues(type, 6, "77").string() +
-                                      " --quiet --out " + by_file.string());
-    ASSERT_EQ(edited.exit_code, 0) << edited.err;
-    const std::vector<std::string> files = CsvFiles(by_flag);
-    ASSERT_FALSE(files.empty());
-    EXPECT_EQ(files, CsvFiles(by_file));
-    for (const std::string& name : files) {
-      EXPECT_TRUE(ReadWholeFile(by_flag / name) == ReadWholeFile(by_file / name)) << name;
-    }
-    const std::string manifest = ReadWholeFile(by_flag / "manifest.json");
-    EXPECT_NE(manifest.find("\"seed\": 77"), std::string::npos);
-    EXPECT_NE(manifest.find("\"samples_requested\": 6"), std::string::npos);
+class EveryStudyType : public OverridesTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(EveryStudyType, HonoursSamplesAndSeedAsTheFileWould) {
+  const std::string type = GetParam();
+  const fs::path by_flag = directory_ / (type + "_flag");
+  const fs::path by_file = directory_ / (type + "_file");
+  const auto flagged = RunPosebudget("run " + StudyWithValues(type, 0, "").string() +
+                                     " --samples 6 --seed 77 --quiet --out " + by_flag.string());
+  ASSERT_EQ(flagged.exit_code, 0) << flagged.err;
+  const auto edited = RunPosebudget("run " + StudyWithValues(type, 6, "77").string() +
+                                    " --quiet --out " + by_file.string());
+  ASSERT_EQ(edited.exit_code, 0) << edited.err;
+  const std::vector<std::string> files = CsvFiles(by_flag);
+  ASSERT_FALSE(files.empty());
+  EXPECT_EQ(files, CsvFiles(by_file));
+  for (const std::string& name : files) {
+    EXPECT_TRUE(ReadWholeFile(by_flag / name) == ReadWholeFile(by_file / name)) << name;
   }
+  const std::string manifest = ReadWholeFile(by_flag / "manifest.json");
+  EXPECT_NE(manifest.find("\"seed\": 77"), std::string::npos);
+  EXPECT_NE(manifest.find("\"samples_requested\": 6"), std::string::npos);
 }
+
+INSTANTIATE_TEST_SUITE_P(Overrides, EveryStudyType,
+                         ::testing::Values("baseline", "budget", "layouts", "sweep", "scenarios",
+                                           "allocation", "layout_optimisation"));
 
 TEST_F(OverridesTest, SweepPointsRunTheRequestedSamples) {
   const fs::path out = directory_ / "sweep";
