@@ -70,6 +70,19 @@ void Check(bool ok, const std::string& what) {
   }
 }
 
+// Sample standard deviation of bootstrap replicates (in sorted order, so the
+// sum does not depend on how the replicates were computed); 0 for one.
+double ReplicateSd(const std::vector<double>& sorted) {
+  const std::size_t n = sorted.size();
+  if (n < 2) return 0.0;
+  double mean = 0.0;
+  for (const double v : sorted) mean += v;
+  mean /= static_cast<double>(n);
+  double squares = 0.0;
+  for (const double v : sorted) squares += (v - mean) * (v - mean);
+  return std::sqrt(squares / static_cast<double>(n - 1));
+}
+
 }  // namespace
 
 double TwoSidedNormalZ(double confidence) {
@@ -193,6 +206,7 @@ QuantileDifference PairedQuantileDifference(const std::vector<double>& x,
   const double lo = 0.5 * (1.0 - confidence), hi = 0.5 * (1.0 + confidence);
   out.ci_lo = PercentileOfSorted(paired, lo);
   out.ci_hi = PercentileOfSorted(paired, hi);
+  out.standard_error = ReplicateSd(paired);
   out.unpaired_ci_lo = PercentileOfSorted(unpaired, lo);
   out.unpaired_ci_hi = PercentileOfSorted(unpaired, hi);
   return out;
@@ -266,6 +280,7 @@ std::vector<QuantileDifference> PairedQuantileDifferences(const std::vector<doub
     std::sort(paired.begin(), paired.end());
     out[q].ci_lo = PercentileOfSorted(paired, lo);
     out[q].ci_hi = PercentileOfSorted(paired, hi);
+    out[q].standard_error = ReplicateSd(paired);
   }
   return out;
 }

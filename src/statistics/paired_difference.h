@@ -81,6 +81,8 @@ struct QuantileDifference {
   // Paired: each replicate resamples the pairs (x_j, y_j) together.
   double ci_lo = 0.0;
   double ci_hi = 0.0;
+  // Its standard error: the standard deviation of the paired replicates.
+  double standard_error = 0.0;
   // For comparison: x and y resampled independently, as two independent runs.
   double unpaired_ci_lo = 0.0;
   double unpaired_ci_hi = 0.0;

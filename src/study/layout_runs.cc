@@ -134,7 +134,7 @@ LayoutDifference CompareLayouts(const std::vector<double>& x, const std::vector<
     d.p95 = PairedQuantileDifference(x, y, 0.95, resamples, confidence, seed, holes);
   } else {
     d.p95.quantile_x = d.p95.quantile_y = d.p95.estimate = d.p95.ci_lo = d.p95.ci_hi = kUnknown;
-    d.p95.unpaired_ci_lo = d.p95.unpaired_ci_hi = kUnknown;
+    d.p95.unpaired_ci_lo = d.p95.unpaired_ci_hi = d.p95.standard_error = kUnknown;
   }
   d.mean = PairedMeanDifference(x, y, holes, confidence);
   return d;

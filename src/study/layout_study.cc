@@ -39,6 +39,22 @@ void OptionalCell(CsvWriter& csv, const std::optional<double>& v) {
   }
 }
 
+// Indices of the p95 and p99 in kPanelQuantiles (the batch record's quantiles).
+constexpr std::size_t kP95Index = 1;
+constexpr std::size_t kP99Index = 2;
+static_assert(kPanelQuantiles[kP95Index] == 0.95 && kPanelQuantiles[kP99Index] == 0.99,
+              "kPanelQuantiles order");
+
+// A compensated panel quantile with its batch-means uncertainty, printed to
+// the resolution its histogram supports (as summary.csv prints it).
+void WritePanelQuantile(CsvWriter& csv, const RunStatistics& s, Metric metric, std::size_t index,
+                        const UncertaintySettings& unc, const std::string& column,
+                        std::vector<std::string>* flags) {
+  const Estimate e = PanelQuantile(s, Stage::kCompensated, metric, index, unc.confidence);
+  const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
+  WriteEstimate(csv, e, stat.histogram().ResolutionAt(e.value) / 100.0, unc, column, flags);
+}
+
 }  // namespace
 
 std::int64_t LayoutSamples(const Study& study) {
@@ -59,6 +75,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   const std::size_t metrics = settings.metrics.size();
   const double lo_hi = settings.confidence;
   const int resamples = std::max(1, settings.bootstrap_resamples);
+  const UncertaintySettings& unc = study.uncertainty;
 
   std::vector<LayoutRun> runs;
   for (const LayoutVariant& layout : settings.layouts) {
@@ -73,60 +90,68 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   // layouts.csv
   {
     CsvWriter csv(layouts_csv);
-    csv.Header({"layout",
-                "reference_holes",
-                "metric",
-                "unit",
-                "n",
-                "mean",
-                "p95",
-                "p99",
-                "max",
-                "spec_limit",
-                "conformance_pct",
-                "holes_conformance_pct",
-                "p95_diff",
-                "p95_diff_ci_lo",
-                "p95_diff_ci_hi",
-                "p95_diff_unpaired_ci_lo",
-                "p95_diff_unpaired_ci_hi",
-                "mean_diff",
-                "mean_diff_ci_lo",
-                "mean_diff_ci_hi",
-                "mean_diff_unpaired_ci_lo",
-                "mean_diff_unpaired_ci_hi"});
+    std::vector<std::string> header = {"layout", "reference_holes", "metric", "unit", "n"};
+    for (const char* name : {"mean", "p95", "p99"}) AddEstimateColumns(&header, name);
+    header.push_back("max");
+    header.push_back("spec_limit");
+    for (const char* name : {"conformance_pct", "holes_conformance_pct"})
+      AddEstimateColumns(&header, name);
+    for (const char* name : {"p95_diff", "mean_diff"}) {
+      AddEstimateColumns(&header, name);
+      header.push_back(std::string(name) + "_unpaired_ci_lo");
+      header.push_back(std::string(name) + "_unpaired_ci_hi");
+    }
+    header.push_back("u_flags");
+    csv.Header(header);
     for (std::size_t l = 0; l < runs.size(); ++l) {
       const RunStatistics& s = runs[l].result.statistics;
       const HoleCounts counts = s.PanelCounts();
       for (std::size_t m = 0; m < metrics; ++m) {
         const Metric metric = settings.metrics[m];
         const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
+        std::vector<std::string> flags;
         csv.Text(settings.layouts[l].name)
             .Integer(static_cast<std::int64_t>(settings.layouts[l].holes.size()));
         csv.Text(MetricName(metric)).Text(MetricUnit(metric)).Integer(stat.count());
         if (stat.count() == 0) {
-          for (int k = 0; k < 4; ++k) csv.Empty();
+          for (int k = 0; k < 3 * 4 + 1; ++k) csv.Empty();
         } else {
-          csv.Number(stat.moments().Mean());
-          WriteQuantile(csv, stat, 0.95);
-          WriteQuantile(csv, stat, 0.99);
+          // The panel figures with their batch-means uncertainty, as in
+          // summary.csv.
+          WriteEstimate(csv, PanelMean(s, Stage::kCompensated, metric, unc.confidence), 0.0, unc,
+                        "mean", &flags);
+          WritePanelQuantile(csv, s, metric, kP95Index, unc, "p95", &flags);
+          WritePanelQuantile(csv, s, metric, kP99Index, unc, "p99", &flags);
           csv.Number(stat.moments().Max());
         }
         OptionalCell(csv, stat.spec_limit());
-        OptionalCell(csv, stat.ConformancePct());
-        csv.Number(counts.attempts > 0 ? 100.0 * counts.conforming / counts.attempts : 0.0);
+        if (stat.ConformancePct()) {
+          WriteEstimate(csv, PanelConformancePct(s, Stage::kCompensated, metric, unc.confidence),
+                        0.0, unc, "conformance_pct", &flags);
+        } else {
+          csv.Empty().Empty().Empty().Empty();
+        }
+        if (counts.attempts > 0) {
+          WriteEstimate(csv, HolesConformancePct(s, unc.confidence), 0.0, unc,
+                        "holes_conformance_pct", &flags);
+        } else {
+          csv.Empty().Empty().Empty().Empty();
+        }
         // Paired against the first layout: per (sample, hole) for the p95,
-        // bootstrapped by whole samples; per-sample panel means for the mean.
+        // bootstrapped by whole samples (u: the replicates' sd); per-sample
+        // panel means for the mean (u: the paired standard error).
         const LayoutDifference d =
             CompareLayouts(runs[0].result.values[m], runs[l].result.values[m], holes, resamples,
                            lo_hi, study.seed);
         const QuantileDifference& p95 = d.p95;
         p95_differences[l].push_back(p95);
-        csv.Number(p95.estimate).Number(p95.ci_lo).Number(p95.ci_hi);
+        csv.Number(p95.estimate).Number(p95.standard_error).Number(p95.ci_lo).Number(p95.ci_hi);
         csv.Number(p95.unpaired_ci_lo).Number(p95.unpaired_ci_hi);
         const PairedComparison& c = d.mean;
-        csv.Number(c.paired.estimate).Number(c.paired.ci_lo).Number(c.paired.ci_hi);
+        csv.Number(c.paired.estimate).Number(c.paired.standard_error);
+        csv.Number(c.paired.ci_lo).Number(c.paired.ci_hi);
         csv.Number(c.unpaired.ci_lo).Number(c.unpaired.ci_hi);
+        WriteFlags(csv, flags);
         csv.EndRow();
       }
     }
@@ -142,11 +167,24 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
   }
   // leave_one_out.csv and sensitivity.csv: the effect on panel p95.
   CsvWriter loo(loo_csv), sens(sensitivity_csv);
-  loo.Header({"layout", "removed_hole", "metric", "unit", "usable", "p95", "p95_change",
-              "p95_change_ci_lo", "p95_change_ci_hi"});
-  sens.Header({"layout", "hole_id", "direction", "direction_x", "direction_y", "direction_z",
-               "metric", "unit", "step_mm", "p95_minus", "p95_plus", "dp95_dmove",
-               "dp95_dmove_unit", "resolved"});
+  {
+    std::vector<std::string> header = {"layout", "removed_hole", "metric", "unit", "usable"};
+    AddEstimateColumns(&header, "p95");
+    AddEstimateColumns(&header, "p95_change");
+    header.push_back("u_flags");
+    loo.Header(header);
+  }
+  {
+    std::vector<std::string> header = {"layout",      "hole_id",     "direction",
+                                       "direction_x", "direction_y", "direction_z",
+                                       "metric",      "unit",        "step_mm"};
+    AddEstimateColumns(&header, "p95_minus");
+    AddEstimateColumns(&header, "p95_plus");
+    AddEstimateColumns(&header, "dp95_dmove");
+    for (const char* c : {"dp95_dmove_unit", "resolved", "u_flags"}) header.push_back(c);
+    sens.Header(header);
+  }
+  const double z = NormalQuantile(0.5 + 0.5 * unc.confidence);
   for (std::size_t l = 0; l < runs.size(); ++l) {
     const LayoutVariant& layout = settings.layouts[l];
     for (std::size_t r = 0; settings.leave_one_out && r < layout.holes.size(); ++r) {
@@ -156,7 +194,9 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
         progress.AddToTotal(-study.samples);
         for (const Metric m : settings.metrics) {
           loo.Text(layout.name).Text(layout.holes[r].id).Text(MetricName(m)).Text(MetricUnit(m));
-          loo.Text("false").Empty().Empty().Empty().Empty().EndRow();
+          loo.Text("false");
+          for (int k = 0; k < 2 * 4 + 1; ++k) loo.Empty();
+          loo.EndRow();
         }
         continue;
       }
@@ -166,16 +206,22 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
         const QuantileDifference d = CompareLayouts(runs[l].result.values[m], run.result.values[m],
                                                     holes, resamples, lo_hi, study.seed)
                                          .p95;
+        std::vector<std::string> flags;
         loo.Text(layout.name)
             .Text(layout.holes[r].id)
             .Text(MetricName(metric))
             .Text(MetricUnit(metric));
-        loo.Text("true")
-            .Number(d.quantile_y)
-            .Number(d.estimate)
-            .Number(d.ci_lo)
-            .Number(d.ci_hi)
-            .EndRow();
+        loo.Text("true");
+        if (run.result.statistics.Panel(Stage::kCompensated, metric).count() > 0) {
+          WritePanelQuantile(loo, run.result.statistics, metric, kP95Index, unc, "p95", &flags);
+        } else {
+          loo.Empty().Empty().Empty().Empty();
+        }
+        // The change is paired with the full layout on the same samples:
+        // its u is the sd of the bootstrap replicates over whole samples.
+        loo.Number(d.estimate).Number(d.standard_error).Number(d.ci_lo).Number(d.ci_hi);
+        WriteFlags(loo, flags);
+        loo.EndRow();
       }
     }
     const double step = settings.move_step_mm;
@@ -183,39 +229,54 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
       Vec3 directions[2];
       OrthonormalBasis(layout.holes[r].normal, &directions[0], &directions[1]);
       for (int d = 0; d < 2; ++d) {
-        double p95[2][8] = {};
+        Estimate p95[2][8] = {};
         double resolution[2][8] = {};
         for (int sign = 0; sign < 2; ++sign) {
           std::vector<ReferenceHole> moved = layout.holes;
           moved[r].position_mm += (sign ? step : -step) * directions[d];
           const LayoutRun run = RunLayout(study, ik, moved, {}, progress);
           for (std::size_t m = 0; m < metrics && m < 8; ++m) {
-            const MetricStatistics& s =
-                run.result.statistics.Panel(Stage::kCompensated, settings.metrics[m]);
-            p95[sign][m] = s.Quantile(0.95);
-            resolution[sign][m] = s.histogram().ResolutionAt(p95[sign][m]);
+            const Metric metric = settings.metrics[m];
+            const MetricStatistics& s = run.result.statistics.Panel(Stage::kCompensated, metric);
+            p95[sign][m] = PanelQuantile(run.result.statistics, Stage::kCompensated, metric,
+                                         kP95Index, unc.confidence);
+            resolution[sign][m] = s.histogram().ResolutionAt(p95[sign][m].value);
           }
         }
         for (std::size_t m = 0; m < metrics && m < 8; ++m) {
           const Metric metric = settings.metrics[m];
+          std::vector<std::string> flags;
           sens.Text(layout.name).Text(layout.holes[r].id).Text(d == 0 ? "u" : "v");
           sens.Number(directions[d].x()).Number(directions[d].y()).Number(directions[d].z());
           sens.Text(MetricName(metric)).Text(MetricUnit(metric)).Number(step);
           // Histogram quantiles are exact to one bin each, printed to 1/100
           // of it. Their difference is resolved only when it exceeds the two
           // bins' error; below that the slope is reported as unresolved.
-          sens.NumberAtResolution(p95[0][m], resolution[0][m] / 100.0)
-              .NumberAtResolution(p95[1][m], resolution[1][m] / 100.0);
-          const double change = p95[1][m] - p95[0][m];
+          WriteEstimate(sens, p95[0][m], resolution[0][m] / 100.0, unc, "p95_minus", &flags);
+          WriteEstimate(sens, p95[1][m], resolution[1][m] / 100.0, unc, "p95_plus", &flags);
+          const double change = p95[1][m].value - p95[0][m].value;
           const bool resolved = std::abs(change) > resolution[0][m] + resolution[1][m];
           if (resolved) {
-            sens.NumberAtResolution(
-                change / (2 * step),
-                std::min(resolution[0][m], resolution[1][m]) / 100.0 / (2 * step));
+            // The two runs share their samples (common random numbers), so
+            // their p95 errors are positively correlated and the variance
+            // of the difference is at most u-^2 + u+^2: a conservative u.
+            Estimate slope;
+            slope.value = change / (2 * step);
+            if (p95[0][m].u && p95[1][m].u) {
+              slope.u = std::hypot(*p95[0][m].u, *p95[1][m].u) / (2 * step);
+              slope.ci_lo = slope.value - z * *slope.u;
+              slope.ci_hi = slope.value + z * *slope.u;
+            } else {
+              slope.flag = "no_quantile_uncertainty";
+            }
+            WriteEstimate(sens, slope,
+                          std::min(resolution[0][m], resolution[1][m]) / 100.0 / (2 * step), unc,
+                          "dp95_dmove", &flags);
           } else {
-            sens.Empty();
+            sens.Empty().Empty().Empty().Empty();
           }
           sens.Text(std::string(MetricUnit(metric)) + "/mm").Text(resolved ? "true" : "false");
+          WriteFlags(sens, flags);
           sens.EndRow();
         }
       }

@@ -3,8 +3,10 @@
 // closed form where the closed form holds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "io/csv.h"
 #include "study/layout_study.h"
@@ -103,6 +105,152 @@ TEST(LayoutStudy, PairedIntervalsAreMuchNarrowerThanUnpaired) {
     unusable += row.fields[0] == "three_clustered" && row.fields[4] == "false";
   EXPECT_EQ(unusable, 3 * 3);
   fs::remove_all(directory);
+}
+
+// A small layout study written next to its reports, with the shared configs
+// by absolute path: 64 samples give 32 batches of 2 samples (110 hole-samples,
+// enough for a batch p95). `sensitivity`: only the three clustered holes,
+// moved by 50 mm (a change the histogram resolves); otherwise the corners
+// and the three clustered holes with leave-one-out.
+fs::path WriteSmallLayoutStudy(const fs::path& directory, bool sensitivity) {
+  fs::create_directories(directory);
+  const fs::path file = directory / (sensitivity ? "sensitivity.yaml" : "layouts.yaml");
+  std::ofstream out(file);
+  out << "study: {name: small_layouts, type: layouts, samples: 64, seed: 7}\n"
+      << "robot: " << kSource << "/configs/robots/kuka_kr500_r2830.yaml\n"
+      << "tracker: " << kSource << "/configs/trackers/leica_at500.yaml\n"
+      << "end_effector: " << kSource << "/configs/end_effectors/drilling_end_effector.yaml\n"
+      << "workpiece: " << kSource << "/configs/workpieces/wing_panel.yaml\n"
+      << "cell: " << kSource << "/configs/cells/wing_panel_cell.yaml\n"
+      << "errors: " << kSource << "/configs/errors/shop_floor.yaml\n"
+      << "compensation: {position_tolerance_mm: 0.2, angle_tolerance_deg: 1.0, "
+         "max_iterations: 5}\n"
+      << "spec: {position_mm: 0.2, normality_deg: 0.5}\n"
+      << "layouts:\n"
+      << "  metrics: [position_inplane]\n"
+      << "  leave_one_out: " << (sensitivity ? "false" : "true") << "\n"
+      << "  move_step_mm: " << (sensitivity ? 50 : 0) << "\n"
+      << "  bootstrap_resamples: 100\n"
+      << "  variants:\n"
+      << (sensitivity ? "" : "    - {name: corners, reference_holes: workpiece}\n")
+      << "    - name: three_clustered\n"
+      << "      reference_holes:\n"
+      << "        - {id: C1, position_mm: [-400, -560, -68.6292], normal: [-0.3333, 0, 0.9428]}\n"
+      << "        - {id: C2, position_mm: [-250, -560, -26.3305], normal: [-0.2083, 0, 0.9781]}\n"
+      << "        - {id: C3, position_mm: [-400, -400, -68.6292], normal: [-0.3333, 0, 0.9428]}\n";
+  return file;
+}
+
+// Checks every `name`, `name_u`, `name_ci_lo`, `name_ci_hi` quadruple of a
+// report: u >= 0 and ci_lo <= value <= ci_hi where u is given, and an empty u
+// noted in u_flags. Returns how many u cells were filled.
+int CheckEstimateColumns(const std::vector<CsvRow>& rows, const std::string& report) {
+  const std::vector<std::string>& header = rows.at(0).fields;
+  const auto at = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? header.size() : static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t flags = at("u_flags");
+  EXPECT_LT(flags, header.size()) << report;
+  int filled = 0;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    const std::string& name = header[c];
+    if (name.size() < 3 || name.compare(name.size() - 2, 2, "_u") != 0) continue;
+    const std::string base = name.substr(0, name.size() - 2);
+    const std::size_t v = at(base), lo = at(base + "_ci_lo"), hi = at(base + "_ci_hi");
+    EXPECT_LT(v, header.size()) << report << " " << base;
+    EXPECT_LT(lo, header.size()) << report << " " << base;
+    EXPECT_LT(hi, header.size()) << report << " " << base;
+    if (v >= header.size() || lo >= header.size() || hi >= header.size()) continue;
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      const std::vector<std::string>& f = rows[r].fields;
+      if (f[v].empty()) continue;
+      if (f[c].empty()) {
+        // Paired differences always carry a u; the others say why not.
+        if (base.find("_diff") == std::string::npos && base.find("_change") == std::string::npos) {
+          EXPECT_NE(f[flags].find(name + ":"), std::string::npos) << report << " row " << r;
+        }
+        continue;
+      }
+      ++filled;
+      const double value = std::stod(f[v]), u = std::stod(f[c]);
+      EXPECT_GE(u, 0.0) << report << " " << name << " row " << r;
+      EXPECT_LE(std::stod(f[lo]), value) << report << " " << base << " row " << r;
+      EXPECT_GE(std::stod(f[hi]), value) << report << " " << base << " row " << r;
+    }
+  }
+  return filled;
+}
+
+// The layout reports carry the Monte Carlo uncertainty of every figure,
+// consistent (ci_lo <= value <= ci_hi, u >= 0) and identical for 1 and 2
+// threads; with fewer samples than batches needed, u is empty and flagged.
+TEST(LayoutStudy, ReportsCarryUncertaintyIdenticalForAnyThreadCount) {
+  const fs::path root = fs::temp_directory_path() / "posebudget_layout_uncertainty";
+  fs::remove_all(root);
+  const fs::path study = WriteSmallLayoutStudy(root, false);
+  const char* kReports[] = {"layouts.csv", "leave_one_out.csv"};
+  for (const int threads : {1, 2}) {
+    const fs::path out = root / ("t" + std::to_string(threads));
+    const auto result =
+        testing::RunPosebudget("run " + study.string() + " --quiet --no-html --threads " +
+                               std::to_string(threads) + " --out " + out.string());
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  for (const char* name : kReports) {
+    EXPECT_EQ(testing::ReadWholeFile(root / "t1" / name),
+              testing::ReadWholeFile(root / "t2" / name))
+        << name;
+    const std::vector<CsvRow> rows = ReadCsvFile((root / "t1" / name).string());
+    ASSERT_GE(rows.size(), 2u) << name;
+    EXPECT_GT(CheckEstimateColumns(rows, name), 0) << name;
+  }
+  const std::vector<std::string> layouts_header =
+      ReadCsvFile((root / "t1" / "layouts.csv").string())[0].fields;
+  for (const char* c : {"p95_u", "p99_ci_lo", "mean_ci_hi", "conformance_pct_u",
+                        "holes_conformance_pct_ci_lo", "p95_diff_u", "mean_diff_u"}) {
+    EXPECT_NE(std::find(layouts_header.begin(), layouts_header.end(), c), layouts_header.end())
+        << c;
+  }
+  // The slope of the p95 gets its u where it is resolved.
+  const fs::path moved = root / "moved";
+  ASSERT_EQ(testing::RunPosebudget("run " + WriteSmallLayoutStudy(root, true).string() +
+                                   " --quiet --no-html --out " + moved.string())
+                .exit_code,
+            0);
+  const std::vector<CsvRow> sensitivity = ReadCsvFile((moved / "sensitivity.csv").string());
+  EXPECT_GT(CheckEstimateColumns(sensitivity, "sensitivity.csv"), 0);
+  {
+    const std::vector<std::string>& h = sensitivity[0].fields;
+    const auto at = [&](const char* name) {
+      return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+    };
+    int resolved_with_u = 0;
+    for (std::size_t r = 1; r < sensitivity.size(); ++r) {
+      const std::vector<std::string>& f = sensitivity[r].fields;
+      // Unresolved slopes stay empty, u included.
+      if (f[at("resolved")] == "false") EXPECT_TRUE(f[at("dp95_dmove_u")].empty());
+      resolved_with_u += f[at("resolved")] == "true" && !f[at("dp95_dmove_u")].empty();
+    }
+    EXPECT_GT(resolved_with_u, 0);
+  }
+  // 10 samples make 10 batches, too few for an uncertainty.
+  const fs::path few = root / "few";
+  const auto result = testing::RunPosebudget(
+      "run " + study.string() + " --quiet --no-html --samples 10 --out " + few.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::vector<CsvRow> rows = ReadCsvFile((few / "layouts.csv").string());
+  const std::vector<std::string>& header = rows[0].fields;
+  const auto at = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    EXPECT_FALSE(rows[r].fields[at("p95")].empty());
+    EXPECT_TRUE(rows[r].fields[at("p95_u")].empty());
+    EXPECT_NE(rows[r].fields[at("u_flags")].find("p95_u:"), std::string::npos);
+  }
+  CheckEstimateColumns(rows, "layouts.csv (10 samples)");
+  fs::remove_all(root);
 }
 
 }  // namespace
