@@ -24,4 +24,4 @@ sweep:
   target:
     metric: holes               # every spec limit; or one metric, e.g. position_inplane
     conformance_pct: 99.73
-    tolerance: 0.002            # bisection stops at a 2 um bracket
+    tolerance: 0.002            # lower bound: bisection stops at the crossing's Monte Carlo u, or at a 2 um bracket

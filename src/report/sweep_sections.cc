@@ -64,7 +64,8 @@ const char* kFoldTemplate = R"json({
 
 const char* kHeatTemplate = R"json({
   "data": {"name": "sweep.csv"},
-  "transform": [{"calculate": "datum[@CONFORMANCE@] >= @TARGET@ ? 'meets the target' : 'fails'", "as": "verdict"}],
+  "transform": [{"filter": "datum.kind !== 'bisection'"},
+                {"calculate": "datum[@CONFORMANCE@] >= @TARGET@ ? 'meets the target' : 'fails'", "as": "verdict"}],
   "width": {"step": 60}, "height": {"step": 40},
   "encoding": {"x": {"field": @PARAM@, "type": "ordinal", "title": @PARAM_TITLE@},
                "y": {"field": @PARAM2@, "type": "ordinal", "title": @PARAM2_TITLE@, "sort": "descending"}},
@@ -122,7 +123,12 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
   sweep.RequireColumn(conformance);
   sweep.RequireColumn(params[0]);
   {
-    std::vector<std::string> numeric = sweep.header();  // sweep.csv is numbers only
+    // sweep.csv is numbers only, but for the row's kind (grid or bisection)
+    // and its uncertainty flags.
+    std::vector<std::string> numeric;
+    for (const std::string& c : sweep.header()) {
+      if (c != "kind" && c != "u_flags") numeric.push_back(c);
+    }
     sweep.CheckNumbers(numeric);
   }
 

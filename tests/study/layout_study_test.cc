@@ -10,6 +10,7 @@
 
 #include "io/csv.h"
 #include "study/layout_study.h"
+#include "support/estimate_columns.h"
 #include "support/run_command.h"
 #include "support/strict_json.h"
 
@@ -141,47 +142,6 @@ fs::path WriteSmallLayoutStudy(const fs::path& directory, bool sensitivity) {
   return file;
 }
 
-// Checks every `name`, `name_u`, `name_ci_lo`, `name_ci_hi` quadruple of a
-// report: u >= 0 and ci_lo <= value <= ci_hi where u is given, and an empty u
-// noted in u_flags. Returns how many u cells were filled.
-int CheckEstimateColumns(const std::vector<CsvRow>& rows, const std::string& report) {
-  const std::vector<std::string>& header = rows.at(0).fields;
-  const auto at = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? header.size() : static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t flags = at("u_flags");
-  EXPECT_LT(flags, header.size()) << report;
-  int filled = 0;
-  for (std::size_t c = 0; c < header.size(); ++c) {
-    const std::string& name = header[c];
-    if (name.size() < 3 || name.compare(name.size() - 2, 2, "_u") != 0) continue;
-    const std::string base = name.substr(0, name.size() - 2);
-    const std::size_t v = at(base), lo = at(base + "_ci_lo"), hi = at(base + "_ci_hi");
-    EXPECT_LT(v, header.size()) << report << " " << base;
-    EXPECT_LT(lo, header.size()) << report << " " << base;
-    EXPECT_LT(hi, header.size()) << report << " " << base;
-    if (v >= header.size() || lo >= header.size() || hi >= header.size()) continue;
-    for (std::size_t r = 1; r < rows.size(); ++r) {
-      const std::vector<std::string>& f = rows[r].fields;
-      if (f[v].empty()) continue;
-      if (f[c].empty()) {
-        // Paired differences always carry a u; the others say why not.
-        if (base.find("_diff") == std::string::npos && base.find("_change") == std::string::npos) {
-          EXPECT_NE(f[flags].find(name + ":"), std::string::npos) << report << " row " << r;
-        }
-        continue;
-      }
-      ++filled;
-      const double value = std::stod(f[v]), u = std::stod(f[c]);
-      EXPECT_GE(u, 0.0) << report << " " << name << " row " << r;
-      EXPECT_LE(std::stod(f[lo]), value) << report << " " << base << " row " << r;
-      EXPECT_GE(std::stod(f[hi]), value) << report << " " << base << " row " << r;
-    }
-  }
-  return filled;
-}
-
 // The layout reports carry the Monte Carlo uncertainty of every figure,
 // consistent (ci_lo <= value <= ci_hi, u >= 0) and identical for 1 and 2
 // threads; with fewer samples than batches needed, u is empty and flagged.
@@ -203,7 +163,7 @@ TEST(LayoutStudy, ReportsCarryUncertaintyIdenticalForAnyThreadCount) {
         << name;
     const std::vector<CsvRow> rows = ReadCsvFile((root / "t1" / name).string());
     ASSERT_GE(rows.size(), 2u) << name;
-    EXPECT_GT(CheckEstimateColumns(rows, name), 0) << name;
+    EXPECT_GT(testing::CheckEstimateColumns(rows, name), 0) << name;
   }
   const std::vector<std::string> layouts_header =
       ReadCsvFile((root / "t1" / "layouts.csv").string())[0].fields;
@@ -219,7 +179,7 @@ TEST(LayoutStudy, ReportsCarryUncertaintyIdenticalForAnyThreadCount) {
                 .exit_code,
             0);
   const std::vector<CsvRow> sensitivity = ReadCsvFile((moved / "sensitivity.csv").string());
-  EXPECT_GT(CheckEstimateColumns(sensitivity, "sensitivity.csv"), 0);
+  EXPECT_GT(testing::CheckEstimateColumns(sensitivity, "sensitivity.csv"), 0);
   {
     const std::vector<std::string>& h = sensitivity[0].fields;
     const auto at = [&](const char* name) {
@@ -249,7 +209,7 @@ TEST(LayoutStudy, ReportsCarryUncertaintyIdenticalForAnyThreadCount) {
     EXPECT_TRUE(rows[r].fields[at("p95_u")].empty());
     EXPECT_NE(rows[r].fields[at("u_flags")].find("p95_u:"), std::string::npos);
   }
-  CheckEstimateColumns(rows, "layouts.csv (10 samples)");
+  testing::CheckEstimateColumns(rows, "layouts.csv (10 samples)");
   fs::remove_all(root);
 }
 
