@@ -15,16 +15,6 @@ struct SweepPoint {
   RunStatistics statistics;
 };
 
-double Conformance(const RunStatistics& s, const SweepTarget& target) {
-  if (target.metric) {
-    return s.Panel(Stage::kCompensated, *target.metric).ConformancePct().value_or(0.0);
-  }
-  const HoleCounts c = s.PanelCounts();
-  return c.attempts > 0
-             ? 100.0 * static_cast<double>(c.conforming) / static_cast<double>(c.attempts)
-             : 0.0;
-}
-
 // The target's conformance with its batch-means uncertainty.
 Estimate ConformanceEstimate(const RunStatistics& s, const SweepTarget& target, double confidence) {
   if (target.metric) return PanelConformancePct(s, Stage::kCompensated, *target.metric, confidence);

@@ -189,7 +189,9 @@ TEST(LayoutStudy, ReportsCarryUncertaintyIdenticalForAnyThreadCount) {
     for (std::size_t r = 1; r < sensitivity.size(); ++r) {
       const std::vector<std::string>& f = sensitivity[r].fields;
       // Unresolved slopes stay empty, u included.
-      if (f[at("resolved")] == "false") EXPECT_TRUE(f[at("dp95_dmove_u")].empty());
+      if (f[at("resolved")] == "false") {
+        EXPECT_TRUE(f[at("dp95_dmove_u")].empty());
+      }
       resolved_with_u += f[at("resolved")] == "true" && !f[at("dp95_dmove_u")].empty();
     }
     EXPECT_GT(resolved_with_u, 0);
