@@ -45,8 +45,12 @@ endif()
 # example studies with few samples, opens each page offline and checks it.
 # Exits 77 (skipped, with the reason) when Chromium or playwright-core is
 # missing; scripts/setup.sh --browser installs both.
+# The sanitizer pass leaves it out: the page's C++ is in report_tests, and
+# the page itself is the same whatever the build (the Release pass runs it).
 find_program(POSEBUDGET_NODE node)
-if(POSEBUDGET_NODE)
+if(POSEBUDGET_SANITIZE)
+  message(STATUS "sanitizer build: the browser test of report.html runs in the Release pass")
+elseif(POSEBUDGET_NODE)
   add_test(NAME browser_report_pages
            COMMAND ${POSEBUDGET_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.mjs
                    $<TARGET_FILE:posebudget> ${PROJECT_SOURCE_DIR}
