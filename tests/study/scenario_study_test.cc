@@ -49,18 +49,7 @@ std::string Study(const std::string& type, int samples, const std::string& secti
 class ScenarioStudyTest : public ::testing::Test {
  protected:
   void ExpectRejected(const std::string& content, const std::vector<std::string>& expected) {
-    const fs::path study = directory_ / "study.yaml";
-    WriteWholeFile(study, content);
-    for (const std::string command : {"validate ", "run --quiet "}) {
-      const auto result = RunPosebudget(command + study.string(), directory_.string());
-      EXPECT_EQ(result.exit_code, 2) << command << "\n" << result.err;
-      for (const std::string& text : expected) {
-        EXPECT_NE(result.err.find(text), std::string::npos)
-            << command << ": expected '" << text << "' in:\n"
-            << result.err;
-      }
-      EXPECT_FALSE(fs::exists(directory_ / "reports")) << "work was done before validation";
-    }
+    testing::ExpectStudyRejected(directory_, content, expected);
   }
   testing::TempDirectory temp_{"posebudget"};
   const fs::path directory_ = temp_.path();

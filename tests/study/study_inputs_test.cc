@@ -48,17 +48,7 @@ class StudyInputsTest : public ::testing::Test {
     return RunPosebudget("validate " + (dir_ / "study.yaml").string(), dir_.string());
   }
   void ExpectRejected(const std::string& content, const std::vector<std::string>& expected) {
-    WriteWholeFile(dir_ / "study.yaml", content);
-    for (const std::string command : {"validate ", "run --quiet "}) {
-      const auto result = RunPosebudget(command + (dir_ / "study.yaml").string(), dir_.string());
-      EXPECT_EQ(result.exit_code, 2) << command << "\n" << result.err;
-      for (const std::string& text : expected) {
-        EXPECT_NE(result.err.find(text), std::string::npos)
-            << command << ": expected '" << text << "' in:\n"
-            << result.err;
-      }
-      EXPECT_FALSE(fs::exists(dir_ / "reports")) << "work was done before validation";
-    }
+    testing::ExpectStudyRejected(dir_, content, expected);
   }
   testing::TempDirectory temp_{"posebudget"};
   const fs::path dir_ = temp_.path();

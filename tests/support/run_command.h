@@ -81,6 +81,26 @@ inline CommandResult RunPosebudget(const std::string& arguments,
   return result;
 }
 
+// Writes `content` as `directory`/study.yaml and checks that both
+// `validate` and `run` reject it with exit 2 and every one of `expected` in
+// stderr, before any work (no reports/ folder appears).
+inline void ExpectStudyRejected(const std::filesystem::path& directory, const std::string& content,
+                                const std::vector<std::string>& expected) {
+  const std::filesystem::path study = directory / "study.yaml";
+  WriteWholeFile(study, content);
+  for (const std::string command : {"validate ", "run --quiet "}) {
+    const CommandResult result = RunPosebudget(command + study.string(), directory.string());
+    EXPECT_EQ(result.exit_code, 2) << command << "\n" << result.err;
+    for (const std::string& text : expected) {
+      EXPECT_NE(result.err.find(text), std::string::npos)
+          << command << ": expected '" << text << "' in:\n"
+          << result.err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(directory / "reports"))
+        << "work was done before validation";
+  }
+}
+
 // Starts posebudget with `arguments` (no shell), waits until its stderr
 // shows `marker` (e.g. the start line of `run --progress`), then sends
 // `signal` once, to that pid only, and collects the rest. No sleep races the
