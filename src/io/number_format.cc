@@ -99,4 +99,8 @@ bool ParseNumber(const std::string& text, double* value) {
   return true;
 }
 
+int TwoSignificantDecimals(double x) {
+  return std::max(0, 1 - static_cast<int>(std::floor(std::log10(x))));
+}
+
 }  // namespace posebudget

@@ -26,6 +26,9 @@ double RoundToSignificant(double value, int digits);
 // `value` rounded to a multiple of `resolution` (a power of ten), as the
 // nearest double to that decimal.
 double RoundToResolution(double value, double resolution);
+// Decimals that print `x` (> 0) to two significant digits: how an
+// uncertainty is printed, and the decimals of the figure it belongs to.
+int TwoSignificantDecimals(double x);
 // Fixed notation with at least `digits` decimals, and more where needed so
 // that the text never shows `value` equal to `threshold` when it is not
 // (99.7255 against 99.73 prints 99.725, not 99.73). At most 12 decimals.

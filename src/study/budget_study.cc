@@ -256,28 +256,48 @@ std::string TopContributors(const Study& study, const BudgetAnalysis& a) {
 
 }  // namespace
 
-StudyOutcome RunBudgetStudy(const Study& study, const StudyRunOptions& options) {
+StudyAnalysis AnalyseBudgetStudy(const Study& study, StudyProgress& progress) {
   const InverseKinematics ik = MakeInverseKinematics(study);
-  StudyProgress progress(options, BudgetSamples(study));
   std::vector<HoleValue> outputs;
   for (const Metric m : study.budget.metrics) outputs.push_back(CompensatedMetric(m));
-  const BudgetAnalysis analysis = AnalyseBudget(study, ik, outputs, progress);
-  StudyOutcome outcome;
-  outcome.samples_done = progress.done();
-  outcome.samples_total = progress.total();
-
-  ReportWriter writer(study, options.output_directory, options.write_html);
-  WriteBudgetCsv(study, analysis, writer.Open("budget.csv"));
-  writer.WriteRunReports(analysis.all_on.statistics);
-  writer.Commit(progress.Total(), &analysis.all_on.statistics);
-  outcome.directory = writer.directory();
-  outcome.reports = writer.names();
-  outcome.warnings = writer.warnings();
-  outcome.summary = std::to_string(progress.done()) + " samples simulated (" +
-                    std::to_string(study.samples) + " base samples, " +
-                    std::to_string(study.budget.group_names.size()) + " groups)\n" +
-                    TopContributors(study, analysis);
-  return outcome;
+  const auto a =
+      std::make_shared<const BudgetAnalysis>(AnalyseBudget(study, ik, outputs, progress));
+  StudyAnalysis analysis;
+  analysis.state = a;
+  analysis.manifest_statistics = &a->all_on.statistics;
+  analysis.write = [&study, a](ReportWriter& writer) {
+    WriteBudgetCsv(study, *a, writer.Open("budget.csv"));
+    writer.WriteRunReports(a->all_on.statistics);
+  };
+  // Precision: a panel figure of the all-on run, or the widest interval of
+  // a Sobol index over the groups (and the budget's metrics).
+  const double confidence = study.budget.confidence;
+  analysis.figure = [&study, a, confidence](const PrecisionTarget& t) {
+    if (t.IsPanelFigure()) {
+      return PanelTargetFigure({{"all sources on", &a->all_on.statistics}}, t,
+                               study.uncertainty.confidence);
+    }
+    std::vector<TargetFigure> figures;
+    for (std::size_t o = 0; o < study.budget.metrics.size(); ++o) {
+      const Metric metric = study.budget.metrics[o];
+      if (t.metric && *t.metric != metric) continue;
+      for (std::size_t g = 0; g < study.budget.group_names.size(); ++g) {
+        const SobolGroupResult& r = a->sobol[o].panel[g];
+        const SobolIndex& i = t.statistic == "total_index" ? r.total : r.first_order;
+        figures.push_back({EstimateFromInterval(i.estimate, i.ci_lo, i.ci_hi, confidence),
+                           study.budget.group_names[g] + " " + MetricName(metric)});
+      }
+    }
+    return WidestInterval(figures);
+  };
+  PrecisionTarget headline;
+  headline.statistic = "total_index";
+  analysis.headline = {headline};
+  analysis.summary = std::to_string(progress.done()) + " samples simulated (" +
+                     std::to_string(study.samples) + " base samples, " +
+                     std::to_string(study.budget.group_names.size()) + " groups)\n" +
+                     TopContributors(study, *a);
+  return analysis;
 }
 
 }  // namespace posebudget

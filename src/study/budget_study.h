@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "statistics/sobol.h"
+#include "study/study_analysis.h"
 #include "study/variant_runs.h"
 
 namespace posebudget {
@@ -39,6 +40,7 @@ BudgetAnalysis AnalyseBudget(const Study& study, const InverseKinematics& ik,
 // Samples the budget study simulates in all: N (3k + 2).
 std::int64_t BudgetSamples(const Study& study);
 
-StudyOutcome RunBudgetStudy(const Study& study, const StudyRunOptions& options);
+// One analysis of the budget study at its samples (see study/study_analysis.h).
+StudyAnalysis AnalyseBudgetStudy(const Study& study, StudyProgress& progress);
 
 }  // namespace posebudget

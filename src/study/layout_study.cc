@@ -67,10 +67,21 @@ std::int64_t LayoutSamples(const Study& study) {
   return runs * study.samples;
 }
 
-StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) {
+namespace {
+
+// What the analysis leaves for writing and for the precision targets.
+struct LayoutStudyResults {
+  std::vector<LayoutRun> runs;
+  // Differences to the baseline layout, [layout][metric].
+  std::vector<std::vector<LayoutDifference>> differences;
+  std::string layouts_csv, holes_csv, loo_csv, sensitivity_csv;
+};
+
+}  // namespace
+
+StudyAnalysis AnalyseLayoutStudy(const Study& study, StudyProgress& progress) {
   const InverseKinematics ik = MakeInverseKinematics(study);
   const LayoutSettings& settings = study.layouts;
-  StudyProgress progress(options, LayoutSamples(study));
   const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
   const std::size_t metrics = settings.metrics.size();
   const double lo_hi = settings.confidence;
@@ -82,11 +93,9 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
     runs.push_back(RunLayout(study, ik, layout.holes, LayoutRunValues(settings.metrics), progress));
   }
 
-  StudyOutcome outcome;
-
   std::ostringstream layouts_csv, holes_csv, loo_csv, sensitivity_csv;
-  // p95 differences to the baseline layout, [layout][metric].
-  std::vector<std::vector<QuantileDifference>> p95_differences(runs.size());
+  // Differences to the baseline layout, [layout][metric].
+  std::vector<std::vector<LayoutDifference>> differences(runs.size());
   // layouts.csv
   {
     CsvWriter csv(layouts_csv);
@@ -144,7 +153,7 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
             CompareLayouts(runs[0].result.values[m], runs[l].result.values[m], holes, resamples,
                            lo_hi, study.seed);
         const QuantileDifference& p95 = d.p95;
-        p95_differences[l].push_back(p95);
+        differences[l].push_back(d);
         csv.Number(p95.estimate).Number(p95.standard_error).Number(p95.ci_lo).Number(p95.ci_hi);
         csv.Number(p95.unpaired_ci_lo).Number(p95.unpaired_ci_hi);
         const PairedComparison& c = d.mean;
@@ -283,29 +292,64 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
     }
   }
 
-  outcome.samples_done = progress.done();
-  outcome.samples_total = progress.total();
-  ReportWriter writer(study, options.output_directory, options.write_html);
-  writer.Open("layouts.csv") << layouts_csv.str();
-  writer.Open("layout_holes.csv") << holes_csv.str();
-  if (settings.leave_one_out) writer.Open("leave_one_out.csv") << loo_csv.str();
-  if (settings.move_step_mm > 0) writer.Open("sensitivity.csv") << sensitivity_csv.str();
-  // The usual reports are those of the baseline (first) layout.
-  writer.WriteRunReports(runs[0].result.statistics);
-  writer.Commit(progress.Total(), &runs[0].result.statistics);
-  outcome.directory = writer.directory();
-  outcome.reports = writer.names();
-  outcome.warnings = writer.warnings();
-
+  const auto results = std::make_shared<LayoutStudyResults>();
+  results->runs = std::move(runs);
+  results->differences = std::move(differences);
+  results->layouts_csv = layouts_csv.str();
+  results->holes_csv = holes_csv.str();
+  results->loo_csv = loo_csv.str();
+  results->sensitivity_csv = sensitivity_csv.str();
+  const LayoutStudyResults& r = *results;
+  StudyAnalysis analysis;
+  analysis.state = results;
+  analysis.manifest_statistics = &r.runs[0].result.statistics;
+  analysis.write = [&study, results](ReportWriter& writer) {
+    writer.Open("layouts.csv") << results->layouts_csv;
+    writer.Open("layout_holes.csv") << results->holes_csv;
+    if (study.layouts.leave_one_out) writer.Open("leave_one_out.csv") << results->loo_csv;
+    if (study.layouts.move_step_mm > 0) writer.Open("sensitivity.csv") << results->sensitivity_csv;
+    // The usual reports are those of the baseline (first) layout.
+    writer.WriteRunReports(results->runs[0].result.statistics);
+  };
+  // Precision: a panel figure of every layout, or the widest paired
+  // difference to the first layout.
+  analysis.figure = [&study, results](const PrecisionTarget& t) {
+    const LayoutSettings& settings = study.layouts;
+    if (t.IsPanelFigure()) {
+      std::vector<std::pair<std::string, const RunStatistics*>> runs;
+      for (std::size_t l = 0; l < results->runs.size(); ++l)
+        runs.emplace_back("layout " + settings.layouts[l].name,
+                          &results->runs[l].result.statistics);
+      return PanelTargetFigure(runs, t, study.uncertainty.confidence);
+    }
+    const std::size_t m = static_cast<std::size_t>(
+        std::find(settings.metrics.begin(), settings.metrics.end(), *t.metric) -
+        settings.metrics.begin());
+    std::vector<TargetFigure> figures;
+    for (std::size_t l = 1; l < results->runs.size(); ++l) {
+      const LayoutDifference& d = results->differences[l][m];
+      const Estimate e =
+          t.statistic == "p95_difference"
+              ? EstimateFromInterval(d.p95.estimate, d.p95.ci_lo, d.p95.ci_hi, settings.confidence)
+              : EstimateFromInterval(d.mean.paired.estimate, d.mean.paired.ci_lo,
+                                     d.mean.paired.ci_hi, settings.confidence);
+      figures.push_back({e, "layout " + settings.layouts[l].name});
+    }
+    return WidestInterval(figures);
+  };
+  PrecisionTarget headline;
+  headline.metric = settings.metrics.front();
+  headline.statistic = r.runs.size() > 1 ? "p95_difference" : "p95";
+  analysis.headline = {headline};
   // The terminal summary: each layout's p95 and its paired change.
   std::ostringstream summary;
   summary << progress.done() << " samples simulated (" << study.samples << " per run)\n";
   const Metric first = settings.metrics.front();
   summary << "panel p95 of " << MetricName(first) << " (" << MetricUnit(first)
           << "), paired difference to '" << settings.layouts[0].name << "':\n";
-  for (std::size_t l = 0; l < runs.size(); ++l) {
-    const MetricStatistics& s = runs[l].result.statistics.Panel(Stage::kCompensated, first);
-    const QuantileDifference& d = p95_differences[l][0];
+  for (std::size_t l = 0; l < r.runs.size(); ++l) {
+    const MetricStatistics& s = r.runs[l].result.statistics.Panel(Stage::kCompensated, first);
+    const QuantileDifference& d = r.differences[l][0].p95;
     summary << "  " << settings.layouts[l].name << ": "
             << (s.count() > 0 ? ShownStatistic(s.Quantile(0.95)) : "no hole drilled");
     if (l > 0) {
@@ -314,8 +358,8 @@ StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options) 
     }
     summary << "\n";
   }
-  outcome.summary = summary.str();
-  return outcome;
+  analysis.summary = summary.str();
+  return analysis;
 }
 
 }  // namespace posebudget

@@ -13,12 +13,14 @@
 
 #include "geometry/types.h"
 #include "study/layout_runs.h"
+#include "study/study_analysis.h"
 
 namespace posebudget {
 
 // Samples the layout study simulates in all.
 std::int64_t LayoutSamples(const Study& study);
 
-StudyOutcome RunLayoutStudy(const Study& study, const StudyRunOptions& options);
+// One analysis of the layouts study at its samples (see study/study_analysis.h).
+StudyAnalysis AnalyseLayoutStudy(const Study& study, StudyProgress& progress);
 
 }  // namespace posebudget

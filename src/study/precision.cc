@@ -1,6 +1,7 @@
 #include "study/precision.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "io/csv.h"
@@ -27,17 +28,44 @@ std::vector<std::string> StageChoices() {
 
 }  // namespace
 
+bool PrecisionTarget::IsPanelFigure() const {
+  return std::find(kStatistics.begin(), kStatistics.end(), statistic) != kStatistics.end();
+}
+
 std::string PrecisionTarget::Label() const {
-  if (!metric) return "holes " + statistic;
+  if (statistic == "allocated_value") return statistic;
+  if (!metric) return (statistic == "conformance_pct" ? "holes " : "") + statistic;
+  if (!IsPanelFigure()) return std::string(MetricName(*metric)) + " " + statistic;
   return std::string(MetricName(*metric)) + " " + StageName(stage) + " " + statistic;
 }
 
 std::string PrecisionTarget::Unit() const {
   if (statistic == "conformance_pct") return "pct";
+  if (statistic == "total_index" || statistic == "first_order_index") return "1";
+  if (statistic == "allocated_value") return "parameter";
   return MetricUnit(*metric);
 }
 
-PrecisionSettings ReadPrecision(const ConfigReader& p, std::int64_t samples, bool rotation_limit) {
+PrecisionSettings ReadPrecision(const ConfigReader& p, const std::string& study_type,
+                                std::int64_t samples, bool rotation_limit) {
+  // The figures of several runs that each study type can follow besides
+  // the panel statistics.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> kTypeStatistics = {
+      {"monte_carlo", {}},
+      {"budget", {"total_index", "first_order_index"}},
+      {"layouts", {"p95_difference", "mean_difference"}},
+      {"sweep", {"allocated_value"}}};
+  const auto type = std::find_if(kTypeStatistics.begin(), kTypeStatistics.end(),
+                                 [&](const auto& t) { return t.first == study_type; });
+  if (type == kTypeStatistics.end()) {
+    p.Fail("targets",
+           "running to a precision is implemented for monte_carlo, budget, layouts "
+           "and sweep studies; this study is " +
+               study_type);
+  }
+  std::vector<std::string> statistics = kStatistics;
+  statistics.insert(statistics.end(), type->second.begin(), type->second.end());
+
   PrecisionSettings settings;
   settings.max_samples = p.Integer("max_samples", IntegerAtLeast(1));
   if (settings.max_samples < samples) {
@@ -47,20 +75,34 @@ PrecisionSettings ReadPrecision(const ConfigReader& p, std::int64_t samples, boo
   if (p.SequenceSize("targets") == 0) p.Fail("targets", "expected at least one target");
   p.ForEachMap("targets", [&](const ConfigReader& t, int) {
     PrecisionTarget target;
-    const std::vector<std::string> metrics = MetricChoices();
-    const std::string metric = t.Choice("metric", metrics);
-    if (metric != "holes") {
+    target.mark = t.node().mark;
+    target.path = t.path();
+    target.statistic = t.Choice("statistic", statistics);
+    const bool panel = target.IsPanelFigure();
+    const bool index = target.statistic == "total_index" || target.statistic == "first_order_index";
+    // A panel figure names a metric or 'holes'; a budget index may leave
+    // it out (every budget metric); a difference needs one (its unit); an
+    // allocation has none.
+    if (target.statistic == "allocated_value") {
+      if (t.Has("metric")) t.Fail("metric", "allocated_value is of the sweep's target; no metric");
+    } else if (!index || t.Has("metric")) {
+      std::vector<std::string> metrics = MetricChoices();
+      if (!panel) metrics.erase(metrics.begin());  // no 'holes'
+      const std::string metric = t.Choice("metric", metrics);
       for (int m = 0; m < kMetricCount; ++m)
         if (metric == MetricName(static_cast<Metric>(m))) target.metric = static_cast<Metric>(m);
+    }
+    if (panel && target.metric) {
       const std::vector<std::string> stages = StageChoices();
       const std::string stage = t.Choice("stage", stages, "compensated");
       for (int s = 0; s < kStageCount; ++s)
         if (stage == StageName(static_cast<Stage>(s))) target.stage = static_cast<Stage>(s);
     } else if (t.Has("stage")) {
-      t.Fail("stage", "the all-limits conformance ('holes') is of the compensated stage only");
+      t.Fail("stage", panel
+                          ? "the all-limits conformance ('holes') is of the compensated stage only"
+                          : target.statistic + " is of the compensated stage only");
     }
-    target.statistic = t.Choice("statistic", kStatistics);
-    if (!target.metric && target.statistic != "conformance_pct") {
+    if (panel && !target.metric && target.statistic != "conformance_pct") {
       t.Fail("statistic", "metric 'holes' has only the statistic conformance_pct");
     }
     if (target.metric && target.statistic == "conformance_pct" &&
@@ -68,15 +110,20 @@ PrecisionSettings ReadPrecision(const ConfigReader& p, std::int64_t samples, boo
       t.Fail("statistic", std::string("metric ") + MetricName(*target.metric) +
                               " has no spec limit, so no conformance (set spec.rotation_deg)");
     }
-    // The tolerance names its unit: % points for a conformance, mm or deg
-    // for a position or angle figure.
-    const std::string unit_key = target.statistic == "conformance_pct" ? "tolerance"
-                                 : MetricIsAngle(*target.metric)       ? "tolerance_deg"
-                                                                       : "tolerance_mm";
+    // The tolerance names its unit: % points for a conformance, none for an
+    // index or an allocation (the swept parameter's unit), mm or deg for a
+    // position or angle figure.
+    const std::string unit_key = target.statistic == "conformance_pct" || index || !target.metric
+                                     ? "tolerance"
+                                 : MetricIsAngle(*target.metric) ? "tolerance_deg"
+                                                                 : "tolerance_mm";
+    const std::string unit_name = target.statistic == "conformance_pct" ? "in % points"
+                                  : index                               ? "an index, no unit"
+                                  : !target.metric ? "in the swept parameter's unit"
+                                                   : "in the metric's unit";
     for (const char* key : {"tolerance", "tolerance_mm", "tolerance_deg"}) {
       if (key != unit_key && t.Has(key)) {
-        t.Fail(key, "this target's tolerance is '" + unit_key + "' (" +
-                        (unit_key == "tolerance" ? "in % points" : "in the metric's unit") + ")");
+        t.Fail(key, "this target's tolerance is '" + unit_key + "' (" + unit_name + ")");
       }
     }
     target.tolerance = t.Number(unit_key, GreaterThan(0));
@@ -109,82 +156,97 @@ std::vector<PrecisionTarget> HeadlineFigures() {
   return figures;
 }
 
-PrecisionRun::PrecisionRun(const PrecisionSettings& settings, std::int64_t samples,
-                           double confidence)
-    : settings_(settings),
-      figures_(settings.enabled() ? settings.targets : HeadlineFigures()),
-      samples_(samples),
-      block_size_((samples + kFixedBatches - 1) / kFixedBatches),
-      confidence_(confidence),
-      met_(figures_.size(), false) {}
-
-std::int64_t PrecisionRun::samples_limit() const {
-  return adaptive() ? settings_.max_samples : samples_;
+TargetFigure WidestInterval(const std::vector<TargetFigure>& figures) {
+  TargetFigure widest;
+  bool first = true;
+  for (const TargetFigure& f : figures) {
+    const std::optional<double> h = f.estimate.HalfWidth(), w = widest.estimate.HalfWidth();
+    if (first || (!h && w) || (h && w && *h > *w)) widest = f;
+    first = false;
+  }
+  if (first) widest.estimate.flag = "no_figure";
+  return widest;
 }
 
-BlockSchedule PrecisionRun::Schedule() {
-  if (!adaptive()) return FixedBlocks(samples_);
-  return [this](std::int64_t begin) -> std::int64_t {
-    if (stop_ || begin >= settings_.max_samples) return begin;
-    return std::min(begin + block_size_, settings_.max_samples);
-  };
-}
+PrecisionRecord::PrecisionRecord(const PrecisionSettings& settings,
+                                 std::vector<PrecisionTarget> figures)
+    : settings_(settings), figures_(std::move(figures)), met_(figures_.size(), false) {}
 
-void PrecisionRun::AfterBlock(const RunStatistics& total, std::int64_t end) {
-  ++blocks_;
-  samples_done_ = end;
+bool PrecisionRecord::Record(std::int64_t samples, const std::vector<TargetFigure>& values) {
+  samples_done_ = samples;
   bool all = true;
   for (std::size_t f = 0; f < figures_.size(); ++f) {
-    const Estimate e = EvaluateTarget(total, figures_[f], confidence_);
-    rows_.push_back(Row{end, f, e});
-    const std::optional<double> half = e.HalfWidth();
+    rows_.push_back(Row{samples, f, values[f]});
+    const std::optional<double> half = values[f].estimate.HalfWidth();
     met_[f] = adaptive() && half && *half <= figures_[f].tolerance;
     all = all && met_[f];
   }
-  // The first chunk (32 blocks) always runs: batch means need their
-  // batches before a stopping decision means anything.
-  if (adaptive() && blocks_ >= kFixedBatches && all) stop_ = true;
+  return all;
 }
 
-bool PrecisionRun::all_met() const {
+bool PrecisionRecord::all_met() const {
   return std::all_of(met_.begin(), met_.end(), [](bool m) { return m; });
 }
 
-std::vector<std::string> PrecisionRun::UnmetTargets() const {
+std::vector<std::string> PrecisionRecord::UnmetTargets() const {
   std::vector<std::string> unmet;
   for (std::size_t f = 0; f < figures_.size(); ++f)
     if (!met_[f]) unmet.push_back(figures_[f].Label());
   return unmet;
 }
 
-void PrecisionRun::WriteConvergenceCsv(std::ostream& out) const {
+std::vector<std::optional<double>> PrecisionRecord::LastHalfWidths() const {
+  std::vector<std::optional<double>> half(figures_.size());
+  for (std::size_t r = rows_.size() >= figures_.size() ? rows_.size() - figures_.size() : 0;
+       r < rows_.size(); ++r) {
+    half[rows_[r].figure] = rows_[r].value.estimate.HalfWidth();
+  }
+  return half;
+}
+
+void PrecisionRecord::WriteConvergenceCsv(std::ostream& out, bool full_precision) const {
   CsvWriter csv(out);
   csv.Header({"samples", "figure", "unit", "estimate", "u", "ci_half_width", "tolerance", "met",
-              "u_flag"});
+              "u_flag", "item"});
   for (const Row& row : rows_) {
     const PrecisionTarget& f = figures_[row.figure];
-    csv.Integer(row.samples).Text(f.Label()).Text(f.Unit()).Number(row.estimate.value);
-    if (row.estimate.u) {
-      csv.Number(*row.estimate.u).Number(*row.estimate.HalfWidth());
+    const Estimate& e = row.value.estimate;
+    const std::optional<double> half = e.HalfWidth();
+    const bool met = half && *half <= f.tolerance;
+    csv.Integer(row.samples).Text(f.Label()).Text(f.Unit());
+    // An estimate to the decimals of its u's two digits, a half-width to
+    // two digits but never so that it reads equal to the tolerance it
+    // failed (or passed); all digits with statistics.full_precision.
+    if (!e.u || *e.u <= 0 || full_precision) {
+      csv.Number(e.value);
+      e.u ? csv.Number(*e.u) : csv.Empty();
+      half ? csv.Number(*half) : csv.Empty();
     } else {
-      csv.Empty().Empty();
+      const int decimals = TwoSignificantDecimals(*e.u);
+      csv.Text(FormatFixed(e.value, decimals)).Text(FormatFixed(*e.u, decimals));
+      if (!half) {
+        csv.Empty();
+      } else if (adaptive()) {
+        csv.Text(FormatAgainst(*half, f.tolerance, TwoSignificantDecimals(*half)));
+      } else {
+        csv.Text(FormatFixed(*half, TwoSignificantDecimals(*half)));
+      }
     }
     if (adaptive()) {
-      const std::optional<double> half = row.estimate.HalfWidth();
-      csv.Number(f.tolerance).Text(half && *half <= f.tolerance ? "true" : "false");
+      csv.Number(f.tolerance).Text(met ? "true" : "false");
     } else {
       csv.Empty().Empty();
     }
-    csv.Text(row.estimate.flag).EndRow();
+    csv.Text(e.flag).Text(row.value.item).EndRow();
   }
 }
 
-std::string PrecisionRun::ManifestJson() const {
+std::string PrecisionRecord::ManifestJson(const std::function<void(JsonWriter&)>& schedule) const {
   JsonWriter json;
   json.BeginObject();
   json.Boolean("adaptive", adaptive());
-  json.Integer("block_samples", adaptive() ? block_size_ : 0);
-  json.Integer("blocks", blocks_).Integer("samples", samples_done_);
+  schedule(json);
+  json.Integer("samples", samples_done_);
   if (adaptive()) {
     json.Integer("max_samples", settings_.max_samples);
     json.Boolean("all_targets_met", all_met());
@@ -192,12 +254,13 @@ std::string PrecisionRun::ManifestJson() const {
   }
   json.BeginArray("targets");
   for (std::size_t f = 0; f < figures_.size() && adaptive(); ++f) {
-    const Estimate e =
-        rows_.empty() ? Estimate{} : rows_[rows_.size() - figures_.size() + f].estimate;
+    const TargetFigure last =
+        rows_.empty() ? TargetFigure{} : rows_[rows_.size() - figures_.size() + f].value;
     json.BeginObject();
     json.String("figure", figures_[f].Label()).String("unit", figures_[f].Unit());
-    json.Number("tolerance", figures_[f].tolerance).Number("estimate", e.value);
-    if (e.HalfWidth()) json.Number("ci_half_width", *e.HalfWidth());
+    if (!last.item.empty()) json.String("widest", last.item);
+    json.Number("tolerance", figures_[f].tolerance).Number("estimate", last.estimate.value);
+    if (last.estimate.HalfWidth()) json.Number("ci_half_width", *last.estimate.HalfWidth());
     json.Boolean("met", met_[f]);
     json.EndObject();
   }
@@ -206,7 +269,7 @@ std::string PrecisionRun::ManifestJson() const {
   return json.str();
 }
 
-std::string PrecisionRun::Summary() const {
+std::string PrecisionRecord::Summary() const {
   if (!adaptive()) return "";
   std::ostringstream out;
   if (all_met()) {
@@ -217,6 +280,85 @@ std::string PrecisionRun::Summary() const {
     out << "\n";
   }
   return out.str();
+}
+
+PrecisionRun::PrecisionRun(const PrecisionSettings& settings, std::int64_t samples,
+                           double confidence)
+    : record_(settings, settings.enabled() ? settings.targets : HeadlineFigures()),
+      samples_(samples),
+      block_size_((samples + kFixedBatches - 1) / kFixedBatches),
+      confidence_(confidence) {}
+
+std::int64_t PrecisionRun::samples_limit() const {
+  return adaptive() ? record_.settings().max_samples : samples_;
+}
+
+BlockSchedule PrecisionRun::Schedule() {
+  if (!adaptive()) return FixedBlocks(samples_);
+  return [this](std::int64_t begin) -> std::int64_t {
+    const std::int64_t limit = record_.settings().max_samples;
+    if (stop_ || begin >= limit) return begin;
+    return std::min(begin + block_size_, limit);
+  };
+}
+
+void PrecisionRun::AfterBlock(const RunStatistics& total, std::int64_t end) {
+  ++blocks_;
+  std::vector<TargetFigure> values;
+  for (const PrecisionTarget& f : record_.figures())
+    values.push_back({EvaluateTarget(total, f, confidence_), ""});
+  const bool all = record_.Record(end, values);
+  // The first chunk (32 blocks) always runs: batch means need their
+  // batches before a stopping decision means anything.
+  if (adaptive() && blocks_ >= kFixedBatches && all) stop_ = true;
+}
+
+std::string PrecisionRun::ManifestJson() const {
+  return record_.ManifestJson([this](JsonWriter& json) {
+    json.Integer("block_samples", adaptive() ? block_size_ : 0);
+    json.Integer("blocks", blocks_);
+  });
+}
+
+PrecisionRounds::PrecisionRounds(const PrecisionSettings& settings,
+                                 std::vector<PrecisionTarget> headline, std::int64_t samples)
+    : record_(settings, settings.enabled() ? settings.targets : std::move(headline)),
+      samples_(samples) {}
+
+std::int64_t PrecisionRounds::AfterRound(std::int64_t samples,
+                                         const std::vector<TargetFigure>& figures) {
+  rounds_.push_back(samples);
+  const bool all = record_.Record(samples, figures);
+  const std::int64_t limit = record_.settings().max_samples;
+  if (!record_.adaptive() || all || samples >= limit) return 0;
+  // A half-width h shrinks as 1 / sqrt(n): n (h / tolerance)^2 samples meet
+  // the tolerance. Aim 10 % beyond that, grow by at least a quarter (a
+  // round has a fixed cost) and at most fourfold (the prediction is from
+  // one round's estimate of h); twofold when a figure has no interval yet.
+  double growth = 0.0;
+  const std::vector<std::optional<double>> half = record_.LastHalfWidths();
+  for (std::size_t f = 0; f < half.size(); ++f) {
+    const double tolerance = record_.figures()[f].tolerance;
+    if (!half[f]) {
+      growth = std::max(growth, 2.0);
+    } else if (*half[f] > tolerance) {
+      growth = std::max(growth, 1.1 * (*half[f] / tolerance) * (*half[f] / tolerance));
+    }
+  }
+  growth = std::clamp(growth, 1.25, 4.0);
+  const double next = std::ceil(static_cast<double>(samples) * growth);
+  return next >= static_cast<double>(limit)
+             ? limit
+             : std::max(samples + 1, static_cast<std::int64_t>(next));
+}
+
+std::string PrecisionRounds::ManifestJson() const {
+  return record_.ManifestJson([this](JsonWriter& json) {
+    json.Integer("rounds", static_cast<std::int64_t>(rounds_.size()));
+    json.BeginArray("round_samples");
+    for (const std::int64_t n : rounds_) json.Integer("", n);
+    json.EndArray();
+  });
 }
 
 }  // namespace posebudget

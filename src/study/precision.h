@@ -8,30 +8,51 @@
 // The same record gives convergence.csv: the running estimate and u of
 // every target (of the headline figures when no target is set) at each
 // block boundary.
+//
+// A study made of several runs (budget, layouts, sweep) goes to a precision
+// in rounds instead (PrecisionRounds): the whole study is run at a sample
+// count, its targets evaluated, and, when one is not met, run again at a
+// larger count predicted from the targets' half-widths (they shrink as
+// 1 / sqrt(n)). Every round uses the same first samples (common random
+// numbers by sample index), so the final reports are exactly those of a
+// fixed run of the final count, for any thread count.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "io/config_tree.h"
+#include "io/json_writer.h"
 #include "simulation/figure_uncertainty.h"
 #include "simulation/monte_carlo.h"
 
 namespace posebudget {
 
-// A figure to make precise: `statistic` (mean, p50, p95, p99, p9973,
-// conformance_pct) of a panel metric at a stage, or the all-limits
-// conformance (`metric` empty: "holes").
+// A figure to make precise:
+// - in every study type, `statistic` (mean, p50, p95, p99, p9973,
+//   conformance_pct) of a panel metric at a stage, or the all-limits
+//   conformance (`metric` empty: "holes"); a study of several runs applies
+//   it to each of its reported runs (budget: all sources on; layouts: every
+//   layout; sweep: every point) and follows the widest interval;
+// - budget: total_index or first_order_index of every group for `metric`
+//   (every budget metric when empty), whole panel;
+// - layouts: p95_difference or mean_difference of every layout to the
+//   first, for `metric`;
+// - sweep: allocated_value, the allocation's interval (every row).
 struct PrecisionTarget {
   std::optional<Metric> metric;
   Stage stage = Stage::kCompensated;
   std::string statistic = "conformance_pct";
-  double tolerance = 0.0;     // bound on the CI half-width, in the statistic's unit; 0: none
-  std::string Label() const;  // "holes conformance_pct", "position_inplane compensated p95"
-  std::string Unit() const;   // "pct", "mm", "deg"
+  double tolerance = 0.0;      // bound on the CI half-width, in the statistic's unit; 0: none
+  SourceMark mark;             // where the target is, for errors found later
+  std::string path;            // its key path, "study.precision.targets[0]"
+  bool IsPanelFigure() const;  // one of the monte_carlo statistics
+  std::string Label() const;   // "holes conformance_pct", "position_inplane compensated p95"
+  std::string Unit() const;    // "pct", "mm", "deg", "1" (an index), "parameter"
 };
 
 struct PrecisionSettings {
@@ -41,11 +62,11 @@ struct PrecisionSettings {
 };
 
 // Reads study.precision: {max_samples, targets: [{metric, stage, statistic,
-// tolerance | tolerance_mm | tolerance_deg}]}; `rotation_limit`: whether
-// spec.rotation_deg is set (else rotation_angle has no conformance).
-// Throws ConfigError.
-PrecisionSettings ReadPrecision(const ConfigReader& precision, std::int64_t samples,
-                                bool rotation_limit);
+// tolerance | tolerance_mm | tolerance_deg}]} of a study of type
+// `study_type`; `rotation_limit`: whether spec.rotation_deg is set (else
+// rotation_angle has no conformance). Throws ConfigError.
+PrecisionSettings ReadPrecision(const ConfigReader& precision, const std::string& study_type,
+                                std::int64_t samples, bool rotation_limit);
 
 // The target's figure from a run's statistics, with its uncertainty.
 Estimate EvaluateTarget(const RunStatistics& statistics, const PrecisionTarget& target,
@@ -55,6 +76,57 @@ Estimate EvaluateTarget(const RunStatistics& statistics, const PrecisionTarget& 
 // conformance and the compensated p95 of in-plane position, normal
 // position and normality.
 std::vector<PrecisionTarget> HeadlineFigures();
+
+// A target's figure in a study of several runs: the estimate with the
+// widest interval among those the target covers, and what it is of
+// ("layout edges_only", "group tracker").
+struct TargetFigure {
+  Estimate estimate;
+  std::string item;
+};
+// The widest of `figures` (by half-width; one without an interval is the
+// widest of all, since it cannot meet any tolerance).
+TargetFigure WidestInterval(const std::vector<TargetFigure>& figures);
+
+// The record behind convergence.csv and the manifest's "precision" entry:
+// each figure's estimate at each block or round boundary, and whether its
+// target is met.
+class PrecisionRecord {
+ public:
+  PrecisionRecord(const PrecisionSettings& settings, std::vector<PrecisionTarget> figures);
+  // Records every figure at `samples`; returns whether all met their tolerance.
+  bool Record(std::int64_t samples, const std::vector<TargetFigure>& figures);
+
+  bool adaptive() const { return settings_.enabled(); }
+  const std::vector<PrecisionTarget>& figures() const { return figures_; }
+  const PrecisionSettings& settings() const { return settings_; }
+  std::int64_t samples_done() const { return samples_done_; }
+  bool all_met() const;
+  std::vector<std::string> UnmetTargets() const;
+  // The last recorded half-width of each figure (empty: none).
+  std::vector<std::optional<double>> LastHalfWidths() const;
+
+  // `full_precision`: every digit (statistics.full_precision); else each
+  // estimate to the digits its u justifies.
+  void WriteConvergenceCsv(std::ostream& out, bool full_precision) const;
+  // The manifest's "precision" object (JSON text); `schedule` writes the
+  // fields that say how the samples were taken (blocks or rounds).
+  std::string ManifestJson(const std::function<void(JsonWriter&)>& schedule) const;
+  // A line for the terminal (empty for a fixed run).
+  std::string Summary() const;
+
+ private:
+  struct Row {
+    std::int64_t samples;
+    std::size_t figure;
+    TargetFigure value;
+  };
+  PrecisionSettings settings_;
+  std::vector<PrecisionTarget> figures_;  // the targets, or the headline figures
+  std::int64_t samples_done_ = 0;
+  std::vector<bool> met_;
+  std::vector<Row> rows_;
+};
 
 // Drives one run: its block schedule and the record of each block boundary.
 class PrecisionRun {
@@ -70,35 +142,42 @@ class PrecisionRun {
   // Call after each block with the run's total (see RunStatisticsInBlocks).
   void AfterBlock(const RunStatistics& total, std::int64_t end);
 
-  bool adaptive() const { return settings_.enabled(); }
+  bool adaptive() const { return record_.adaptive(); }
   std::int64_t block_size() const { return block_size_; }
-  // After the run: was every target met, and which were not.
-  bool all_met() const;
-  std::vector<std::string> UnmetTargets() const;
   std::int64_t samples_limit() const;
-
-  void WriteConvergenceCsv(std::ostream& out) const;
+  const PrecisionRecord& record() const { return record_; }
   // The manifest's "precision" object (JSON text).
   std::string ManifestJson() const;
-  // A line for the terminal (empty for a fixed run).
-  std::string Summary() const;
 
  private:
-  struct Row {
-    std::int64_t samples;
-    std::size_t figure;
-    Estimate estimate;
-  };
-  PrecisionSettings settings_;
-  std::vector<PrecisionTarget> figures_;  // the targets, or the headline figures
+  PrecisionRecord record_;
   std::int64_t samples_;
   std::int64_t block_size_;
   double confidence_;
   int blocks_ = 0;
-  std::int64_t samples_done_ = 0;
-  std::vector<bool> met_;
   bool stop_ = false;
-  std::vector<Row> rows_;
+};
+
+// Drives a study of several runs to a precision, round by round (see the
+// head of this file). Without targets it is a single round whose figures
+// (`headline`) convergence.csv records.
+class PrecisionRounds {
+ public:
+  PrecisionRounds(const PrecisionSettings& settings, std::vector<PrecisionTarget> headline,
+                  std::int64_t samples);
+  // The sample count of the first round: study.samples.
+  std::int64_t first() const { return samples_; }
+  // Records the round run at `samples`; returns the next round's sample
+  // count, or 0 when the study is done (targets met, max_samples reached,
+  // or a fixed run).
+  std::int64_t AfterRound(std::int64_t samples, const std::vector<TargetFigure>& figures);
+  const PrecisionRecord& record() const { return record_; }
+  std::string ManifestJson() const;
+
+ private:
+  PrecisionRecord record_;
+  std::int64_t samples_;
+  std::vector<std::int64_t> rounds_;  // the sample count of each round run
 };
 
 }  // namespace posebudget

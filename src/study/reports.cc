@@ -68,10 +68,6 @@ void AddEstimateColumns(std::vector<std::string>* header, const std::string& nam
 
 namespace {
 
-// Decimals that print `x` to two significant digits.
-int TwoDigitDecimals(double x) {
-  return std::max(0, 1 - static_cast<int>(std::floor(std::log10(x))));
-}
 int ResolutionDecimals(double resolution) {
   return std::max(0, static_cast<int>(std::ceil(-std::log10(resolution) - 1e-9)));
 }
@@ -106,10 +102,10 @@ void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
     csv.Number(*e.u).Number(*e.ci_lo).Number(*e.ci_hi);
     return;
   }
-  int decimals = TwoDigitDecimals(*e.u);
+  int decimals = TwoSignificantDecimals(*e.u);
   if (resolution > 0) decimals = std::min(decimals, ResolutionDecimals(resolution));
   csv.Text(FormatFixed(e.value, decimals));
-  csv.Text(FormatFixed(*e.u, TwoDigitDecimals(*e.u)));
+  csv.Text(FormatFixed(*e.u, TwoSignificantDecimals(*e.u)));
   csv.Text(FormatFixed(*e.ci_lo, decimals)).Text(FormatFixed(*e.ci_hi, decimals));
 }
 

@@ -93,6 +93,23 @@ void CheckPlanAgainstEndEffector(const ConfigReader& cell_reader, const CellDesi
 
 }  // namespace
 
+StudyTree PlainStudyTree(const StudyTree& source, StudyType type) {
+  StudyTree tree = source;
+  const auto erase = [](ConfigNode* map, const std::string& key) {
+    auto& entries = map->entries;
+    const auto it =
+        std::find_if(entries.begin(), entries.end(), [&](const auto& e) { return e.first == key; });
+    if (it != entries.end()) entries.erase(it);
+  };
+  ConfigNode* header = tree.tree.Find("study");
+  if (type != StudyType::kMonteCarlo) {
+    erase(&tree.tree, StudyTypeName(type));
+    header->Set("type", ConfigNode::Scalar("monte_carlo"));
+  }
+  erase(header, "precision");
+  return tree;
+}
+
 std::string ReportFolderNameProblem(const std::string& name) {
   if (name.empty()) return "must not be empty";
   if (name == "." || name == "..") return "must not be '.' or '..'";
@@ -330,12 +347,9 @@ void CheckSweepValues(const StudyTree& source, const SweepSettings& sweep) {
     const ConfigNode& entry = parameters.items[i];
     const ConfigNode* values = entry.Find("values") ? entry.Find("values") : entry.Find("range");
     for (const double value : parameter.values) {
-      StudyTree point = source;
-      SetTreeNumber(&point.tree, parameter.path, value);
       // Read as a plain study: the point's own sweep is not what is checked.
-      point.tree.Find("study")->Set("type", ConfigNode::Scalar("monte_carlo"));
-      point.tree.entries.erase(std::find_if(point.tree.entries.begin(), point.tree.entries.end(),
-                                            [](const auto& e) { return e.first == "sweep"; }));
+      StudyTree point = PlainStudyTree(source, StudyType::kSweep);
+      SetTreeNumber(&point.tree, parameter.path, value);
       try {
         ReadStudy(point);
       } catch (const InputError& e) {
@@ -343,6 +357,40 @@ void CheckSweepValues(const StudyTree& source, const SweepSettings& sweep) {
                           "the swept value " + FormatNumber(value) + " of '" + parameter.path +
                               "' makes the study invalid: " + e.what());
       }
+    }
+  }
+}
+
+// The targets that depend on the study type's own section: a budget index
+// or a layout difference of a metric the study computes, an allocation of
+// a sweep that allocates.
+void CheckPrecisionTargets(const Study& study) {
+  for (const PrecisionTarget& t : study.precision.targets) {
+    const auto fail = [&](const std::string& key, const std::string& message) {
+      throw ConfigError(t.mark, t.path + "." + key, message);
+    };
+    const auto metric_of = [&](const std::vector<Metric>& metrics, const char* section) {
+      if (t.metric && std::find(metrics.begin(), metrics.end(), *t.metric) == metrics.end()) {
+        fail("metric", std::string("'") + MetricName(*t.metric) + "' is not one of " + section +
+                           ".metrics, so the study does not compute its " + t.statistic);
+      }
+    };
+    if (t.statistic == "total_index" || t.statistic == "first_order_index") {
+      metric_of(study.budget.metrics, "budget");
+      if (study.budget.bootstrap_resamples <= 0) {
+        fail("statistic",
+             "the Sobol indices have intervals only with budget.bootstrap_resamples "
+             "> 0");
+      }
+    }
+    if (t.statistic == "p95_difference" || t.statistic == "mean_difference") {
+      metric_of(study.layouts.metrics, "layouts");
+      if (study.layouts.layouts.size() < 2) {
+        fail("statistic", "a difference to the first layout needs at least two layouts");
+      }
+    }
+    if (t.statistic == "allocated_value" && !study.sweep.target) {
+      fail("statistic", "allocated_value needs a sweep.target (the sweep allocates nothing)");
     }
   }
 }
@@ -369,13 +417,7 @@ Study ReadStudy(const StudyTree& source) {
     }
     const ConfigNode* spec = top.Node("spec");
     s.ReadOptionalMap("precision", [&](const ConfigReader& p) {
-      study.precision = ReadPrecision(p, study.samples, spec && spec->Find("rotation_deg"));
-      if (study.type != StudyType::kMonteCarlo) {
-        s.Fail("precision",
-               "running to a precision is implemented for monte_carlo studies; "
-               "this study is " +
-                   type);
-      }
+      study.precision = ReadPrecision(p, type, study.samples, spec && spec->Find("rotation_deg"));
     });
     study.seed = s.Unsigned64("seed", 1);
     const std::string problem = ReportFolderNameProblem(study.name);
@@ -473,8 +515,8 @@ Study ReadStudy(const StudyTree& source) {
     }
   });
   // The section of the study's type (and only that one).
-  const char* const type_sections[] = {"budget",    "layouts",   "sweep",
-                                       "layout_optimisation", "scenarios", "allocation"};
+  const char* const type_sections[] = {"budget",    "layouts",   "sweep", "layout_optimisation",
+                                       "scenarios", "allocation"};
   for (int t = 0; t < 6; ++t) {
     const bool wanted = static_cast<int>(study.type) == t + 1;
     if (!wanted) {
@@ -505,6 +547,7 @@ Study ReadStudy(const StudyTree& source) {
   top.Finish();
   study.resolved.Set("files", source.files);
   if (study.type == StudyType::kSweep) CheckSweepValues(source, study.sweep);
+  CheckPrecisionTargets(study);
 
   const std::string problem = study.errors.Validate();
   if (!problem.empty()) throw InputError(path + ": errors." + problem);

@@ -172,6 +172,12 @@ struct StudyOverrides {
   std::optional<std::string> seed;     // --seed
 };
 
+// The tree of a study of `type` as a plain, fixed Monte Carlo study: its
+// type's own section and study.precision dropped (a variant, a sweep point,
+// is one fixed run; a study run to a precision goes in rounds of whole
+// studies, see study/precision.h).
+StudyTree PlainStudyTree(const StudyTree& source, StudyType type);
+
 // Why `name` cannot name a report folder ("" when it can): empty, '.' or
 // '..', a leading '.', path separators, control characters, over 255 bytes.
 std::string ReportFolderNameProblem(const std::string& name);

@@ -85,7 +85,8 @@ StudyOutcome RunMonteCarloStudy(const Study& study, const StudyRunOptions& optio
   if (outcome.interrupted) return outcome;
   ReportWriter writer(study, options.output_directory, options.write_html);
   writer.WriteRunReports(result.statistics);
-  precision.WriteConvergenceCsv(writer.Open("convergence.csv"));
+  precision.record().WriteConvergenceCsv(writer.Open("convergence.csv"),
+                                         study.uncertainty.full_precision);
   writer.AddManifestSection("precision", precision.ManifestJson());
   writer.Commit(result.summary, &result.statistics);
   outcome.directory = writer.directory();
@@ -97,7 +98,7 @@ StudyOutcome RunMonteCarloStudy(const Study& study, const StudyRunOptions& optio
           << FormatFixed(result.summary.samples_done / result.summary.wall_seconds, 0)
           << " samples/s, " << result.summary.threads
           << (result.summary.threads == 1 ? " thread)\n" : " threads)\n")
-          << PanelSummary(result.statistics) << precision.Summary();
+          << PanelSummary(result.statistics) << precision.record().Summary();
   outcome.summary = summary.str();
   return outcome;
 }
@@ -121,11 +122,11 @@ StudyOutcome Dispatch(const Study& study, const StudyRunOptions& options) {
     case StudyType::kMonteCarlo:
       return RunMonteCarloStudy(study, options);
     case StudyType::kBudget:
-      return RunBudgetStudy(study, options);
+      return RunInRounds(study, options, AnalyseBudgetStudy);
     case StudyType::kLayouts:
-      return RunLayoutStudy(study, options);
+      return RunInRounds(study, options, AnalyseLayoutStudy);
     case StudyType::kSweep:
-      return RunSweepStudy(study, options);
+      return RunInRounds(study, options, AnalyseSweepStudy);
     case StudyType::kLayoutOptimisation:
       return RunLayoutOptimisationStudy(study, options);
     case StudyType::kScenarios:

@@ -79,15 +79,28 @@ std::int64_t SweepSamples(const Study& study) {
   return (points + refinements) * study.samples;
 }
 
-StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
+namespace {
+
+// What the analysis leaves for writing and for the precision targets.
+struct SweepResults {
+  std::vector<std::vector<SweepPoint>> grid;  // [second][first]
+  std::vector<SweepPoint> bisection;          // the refinement runs, in run order
+  std::vector<TargetFigure> allocated;        // each allocation's value, with its CI
+  std::string sweep_csv, allocation_csv;
+  std::vector<std::string> warnings;
+};
+
+}  // namespace
+
+StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
   const SweepSettings& sweep = study.sweep;
-  StudyProgress progress(options, SweepSamples(study));
+  const auto results = std::make_shared<SweepResults>();
   const std::vector<double>& first = sweep.parameters[0].values;
   const std::vector<double> second =
       sweep.parameters.size() > 1 ? sweep.parameters[1].values : std::vector<double>{0.0};
   const bool two = sweep.parameters.size() > 1;
 
-  std::vector<std::vector<SweepPoint>> grid;  // [second][first]
+  std::vector<std::vector<SweepPoint>>& grid = results->grid;
   for (const double b : second) {
     grid.emplace_back();
     for (const double a : first) {
@@ -112,7 +125,7 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
     int refinement_runs = 0;
   };
   std::vector<Allocation> allocations;
-  std::vector<SweepPoint> bisection;  // the refinement runs, in run order
+  std::vector<SweepPoint>& bisection = results->bisection;
   if (sweep.target) {
     const SweepTarget& target = *sweep.target;
     for (std::size_t row = 0; row < grid.size(); ++row) {
@@ -182,13 +195,9 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
     }
   }
 
-  StudyOutcome outcome;
-  outcome.samples_done = progress.done();
-  outcome.samples_total = progress.total();
-
-  ReportWriter writer(study, options.output_directory, options.write_html);
+  std::ostringstream sweep_csv, allocation_csv;
   {
-    CsvWriter csv(writer.Open("sweep.csv"));
+    CsvWriter csv(sweep_csv);
     std::vector<std::string> header;
     for (const SweepParameter& p : sweep.parameters) header.push_back(ColumnName(p.path));
     header.push_back("n_drilled");
@@ -253,7 +262,7 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
   if (sweep.target) {
     const SweepTarget& target = *sweep.target;
     const std::string column = ColumnName(sweep.parameters[0].path);
-    CsvWriter csv(writer.Open("allocation.csv"));
+    CsvWriter csv(allocation_csv);
     std::vector<std::string> header;
     if (two) header.push_back(ColumnName(sweep.parameters[1].path));
     for (const char* c : {"target", "required_conformance_pct"}) header.push_back(c);
@@ -300,8 +309,12 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
         }
         WriteEstimate(csv, allocated, a.grid_step, study.uncertainty, "allocated_value", &flags);
         optional_cell(a.crossing->u);
+        results->allocated.push_back({allocated, two ? "at " + FormatNumber(a.second) : ""});
       } else {
         csv.Empty().Empty().Empty().Empty().Empty();
+        Estimate none;
+        none.flag = "no_crossing";
+        results->allocated.push_back({none, two ? "at " + FormatNumber(a.second) : ""});
       }
       csv.Integer(a.refinement_runs).Text(a.status);
       WriteFlags(csv, flags);
@@ -341,16 +354,41 @@ StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options) {
         at += (k ? ", " : "") + sweep.parameters[k].path + " = " + FormatNumber(p.values[k]);
       }
       for (const std::string& w : OutOfRangeWarnings(p.statistics)) {
-        writer.AddWarning("at " + at + ": " + w);
+        results->warnings.push_back("at " + at + ": " + w);
       }
     }
   }
-  writer.Commit(progress.Total(), nullptr);
-  outcome.directory = writer.directory();
-  outcome.reports = writer.names();
-  outcome.warnings = writer.warnings();
-  outcome.summary = summary.str();
-  return outcome;
+  results->sweep_csv = sweep_csv.str();
+  results->allocation_csv = allocation_csv.str();
+  StudyAnalysis analysis;
+  analysis.state = results;
+  analysis.write = [&study, results](ReportWriter& writer) {
+    writer.Open("sweep.csv") << results->sweep_csv;
+    if (study.sweep.target) writer.Open("allocation.csv") << results->allocation_csv;
+    for (const std::string& w : results->warnings) writer.AddWarning(w);
+  };
+  // Precision: a panel figure of every point, or the widest allocation
+  // interval.
+  analysis.figure = [&study, results](const PrecisionTarget& t) {
+    if (t.statistic == "allocated_value") return WidestInterval(results->allocated);
+    std::vector<std::pair<std::string, const RunStatistics*>> runs;
+    const auto add = [&](const SweepPoint& p) {
+      std::string at;
+      for (std::size_t k = 0; k < p.values.size(); ++k) {
+        at += (k ? ", " : "") + study.sweep.parameters[k].path + " = " + FormatNumber(p.values[k]);
+      }
+      runs.emplace_back(at, &p.statistics);
+    };
+    for (const auto& row : results->grid)
+      for (const SweepPoint& p : row) add(p);
+    for (const SweepPoint& p : results->bisection) add(p);
+    return PanelTargetFigure(runs, t, study.uncertainty.confidence);
+  };
+  PrecisionTarget headline;
+  if (sweep.target) headline.statistic = "allocated_value";
+  analysis.headline = {headline};
+  analysis.summary = summary.str();
+  return analysis;
 }
 
 }  // namespace posebudget

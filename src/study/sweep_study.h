@@ -11,11 +11,13 @@
 // function, bisection is exact on it.
 #pragma once
 
+#include "study/study_analysis.h"
 #include "study/variant_runs.h"
 
 namespace posebudget {
 
 std::int64_t SweepSamples(const Study& study);
-StudyOutcome RunSweepStudy(const Study& study, const StudyRunOptions& options);
+// One analysis of the sweep study at its samples (see study/study_analysis.h).
+StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress);
 
 }  // namespace posebudget

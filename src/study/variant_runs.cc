@@ -34,18 +34,8 @@ HoleValue Corrections() {
 }
 
 Study ReadVariantStudy(const Study& study, const std::function<void(StudyTree*)>& edit) {
-  StudyTree tree = study.source;
+  StudyTree tree = PlainStudyTree(study.source, study.type);
   ConfigNode* header = tree.tree.Find("study");
-  if (study.type != StudyType::kMonteCarlo) {
-    auto& entries = tree.tree.entries;
-    for (auto it = entries.begin(); it != entries.end(); ++it) {
-      if (it->first == StudyTypeName(study.type)) {
-        entries.erase(it);
-        break;
-      }
-    }
-    header->Set("type", ConfigNode::Scalar("monte_carlo"));
-  }
   header->Set("samples", ConfigNode::Scalar(std::to_string(study.samples)));
   header->Set("seed", ConfigNode::Scalar(std::to_string(study.seed)));
   if (edit) edit(&tree);

@@ -61,6 +61,7 @@ class StudyProgress {
   std::int64_t done() const { return done_; }
   std::int64_t total() const { return total_; }
   void AddToTotal(std::int64_t more) { total_ += more; }
+  void SetTotal(std::int64_t total) { total_ = total; }
   // All runs so far: samples, summed wall time, threads.
   RunSummary Total() const { return total_run_; }
 
