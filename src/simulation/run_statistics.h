@@ -105,6 +105,11 @@ struct HoleCounts {
 
 // The quantiles every panel figure carries (summary.csv p50 ... p9973).
 constexpr std::array<double, 4> kPanelQuantiles = {0.50, 0.95, 0.99, 0.9973};
+// Where the p95 and p99 are in kPanelQuantiles.
+constexpr std::size_t kP95Index = 1;
+constexpr std::size_t kP99Index = 2;
+static_assert(kPanelQuantiles[kP95Index] == 0.95 && kPanelQuantiles[kP99Index] == 0.99,
+              "kPanelQuantiles order");
 // A batch gives a quantile only with at least this many of its values on
 // either side of it; fewer and the batch quantile is mostly the batch's
 // extreme, whose spread says little about the pooled quantile's.

@@ -202,55 +202,49 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
   std::ostringstream main_csv, holes_csv, search_csv, winner_csv;
   {
     CsvWriter csv(main_csv);
-    csv.Header({"layout",
-                "role",
-                "k",
-                "objective",
-                "error",
-                "objective_mm",
-                "search_status",
-                "winner",
-                "metric",
-                "unit",
-                "n",
-                "mean",
-                "p95",
-                "p99",
-                "holes_conformance_pct",
-                "p95_diff",
-                "p95_diff_ci_lo",
-                "p95_diff_ci_hi",
-                "p95_diff_unpaired_ci_lo",
-                "p95_diff_unpaired_ci_hi",
-                "holes_conformance_diff_pct",
-                "holes_conformance_diff_ci_lo",
-                "holes_conformance_diff_ci_hi",
-                "reference_holes_mm"});
+    std::vector<std::string> header = {
+        "layout",        "role",   "k",      "objective", "error", "objective_mm",
+        "search_status", "winner", "metric", "unit",      "n"};
+    for (const char* name : {"mean", "p95", "p99", "holes_conformance_pct", "p95_diff"})
+      AddEstimateColumns(&header, name);
+    header.insert(header.end(), {"p95_diff_unpaired_ci_lo", "p95_diff_unpaired_ci_hi"});
+    AddEstimateColumns(&header, "holes_conformance_diff_pct");
+    header.insert(header.end(), {"reference_holes_mm", "u_flags"});
+    csv.Header(header);
+    const UncertaintySettings& unc = study.uncertainty;
     for (std::size_t l = 0; l < entries.size(); ++l) {
       const Entry& e = entries[l];
       const RunStatistics& s = runs[l].result.statistics;
-      const HoleCounts counts = s.PanelCounts();
       for (std::size_t m = 0; m < metrics; ++m) {
         const Metric metric = settings.metrics[m];
         const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
+        std::vector<std::string> flags;
         csv.Text(e.name).Text(e.role).Integer(static_cast<std::int64_t>(e.holes.size()));
         csv.Text(objective_name).Text(component_name).Number(e.objective_mm);
         csv.Text(e.found ? e.found->status : "").Text(l == winner ? "true" : "false");
         csv.Text(MetricName(metric)).Text(MetricUnit(metric)).Integer(stat.count());
         if (stat.count() == 0) {
-          csv.Empty().Empty().Empty();
+          for (int k = 0; k < 3 * 4; ++k) csv.Empty();
         } else {
-          csv.Number(stat.moments().Mean());
-          WriteQuantile(csv, stat, 0.95);
-          WriteQuantile(csv, stat, 0.99);
+          // Batch-means uncertainties, as in summary.csv; quantiles to
+          // their histogram's resolution.
+          WriteEstimate(csv, PanelMean(s, Stage::kCompensated, metric, unc.confidence), 0.0, unc,
+                        "mean", &flags);
+          for (const std::size_t q : {kP95Index, kP99Index}) {
+            const Estimate p = PanelQuantile(s, Stage::kCompensated, metric, q, unc.confidence);
+            WriteEstimate(csv, p, stat.histogram().ResolutionAt(p.value) / 100.0, unc,
+                          q == kP95Index ? "p95" : "p99", &flags);
+          }
         }
-        csv.Number(counts.attempts > 0 ? 100.0 * counts.conforming / counts.attempts : 0.0);
+        WriteEstimate(csv, HolesConformancePct(s, unc.confidence), 0.0, unc,
+                      "holes_conformance_pct", &flags);
         const QuantileDifference& d = differences[l][m].p95;
-        csv.Number(d.estimate).Number(d.ci_lo).Number(d.ci_hi);
+        WriteEstimate(csv, DifferenceEstimate(d), 0.0, unc, "p95_diff", &flags);
         csv.Number(d.unpaired_ci_lo).Number(d.unpaired_ci_hi);
-        const DifferenceInterval& c = conformance[l].paired;
-        csv.Number(c.estimate).Number(c.ci_lo).Number(c.ci_hi);
+        WriteEstimate(csv, DifferenceEstimate(conformance[l].paired), 0.0, unc,
+                      "holes_conformance_diff_pct", &flags);
         csv.Text(HoleList(e.holes));
+        WriteFlags(csv, flags);
         csv.EndRow();
       }
     }

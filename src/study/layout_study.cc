@@ -39,12 +39,6 @@ void OptionalCell(CsvWriter& csv, const std::optional<double>& v) {
   }
 }
 
-// Indices of the p95 and p99 in kPanelQuantiles (the batch record's quantiles).
-constexpr std::size_t kP95Index = 1;
-constexpr std::size_t kP99Index = 2;
-static_assert(kPanelQuantiles[kP95Index] == 0.95 && kPanelQuantiles[kP99Index] == 0.99,
-              "kPanelQuantiles order");
-
 // A compensated panel quantile with its batch-means uncertainty, printed to
 // the resolution its histogram supports (as summary.csv prints it).
 void WritePanelQuantile(CsvWriter& csv, const RunStatistics& s, Metric metric, std::size_t index,

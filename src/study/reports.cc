@@ -109,6 +109,31 @@ void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
   csv.Text(FormatFixed(*e.ci_lo, decimals)).Text(FormatFixed(*e.ci_hi, decimals));
 }
 
+namespace {
+
+Estimate FromInterval(double estimate, double standard_error, double ci_lo, double ci_hi) {
+  Estimate e;
+  e.value = estimate;
+  if (!std::isfinite(standard_error) || !std::isfinite(ci_lo) || !std::isfinite(ci_hi)) {
+    e.flag = "no_interval";
+    return e;
+  }
+  e.u = standard_error;
+  e.ci_lo = ci_lo;
+  e.ci_hi = ci_hi;
+  return e;
+}
+
+}  // namespace
+
+Estimate DifferenceEstimate(const DifferenceInterval& d) {
+  return FromInterval(d.estimate, d.standard_error, d.ci_lo, d.ci_hi);
+}
+
+Estimate DifferenceEstimate(const QuantileDifference& d) {
+  return FromInterval(d.estimate, d.standard_error, d.ci_lo, d.ci_hi);
+}
+
 void WriteFlags(CsvWriter& csv, const std::vector<std::string>& flags) {
   std::string text;
   for (const std::string& f : flags) text += (text.empty() ? "" : ";") + f;

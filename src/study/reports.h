@@ -11,6 +11,7 @@
 #include "io/csv.h"
 #include "simulation/figure_uncertainty.h"
 #include "simulation/monte_carlo.h"
+#include "statistics/paired_difference.h"
 #include "study/study.h"
 
 namespace posebudget {
@@ -39,6 +40,9 @@ void AddEstimateColumns(std::vector<std::string>* header, const std::string& nam
 void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
                    const UncertaintySettings& settings, const std::string& column,
                    std::vector<std::string>* flags);
+// A paired difference as an Estimate: its standard error is u.
+Estimate DifferenceEstimate(const DifferenceInterval& d);
+Estimate DifferenceEstimate(const QuantileDifference& d);
 // The flags of a row as one cell ("a:why;b:why"), empty when none.
 void WriteFlags(CsvWriter& csv, const std::vector<std::string>& flags);
 

@@ -32,10 +32,6 @@ double Pct(std::int64_t part, std::int64_t whole) {
   return whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0;
 }
 
-void Interval(CsvWriter& csv, const DifferenceInterval& d) {
-  csv.Number(d.estimate).Number(d.ci_lo).Number(d.ci_hi);
-}
-
 std::string Signed(double value, int decimals) {
   return (value >= 0 ? "+" : "") + FormatFixed(value, decimals);
 }
@@ -151,36 +147,20 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
   std::ostringstream scenarios_csv, holes_csv;
   {
     CsvWriter csv(scenarios_csv);
-    csv.Header({"scenario",
-                "metric",
-                "unit",
-                "n",
-                "mean",
-                "p95",
-                "p99",
-                "max",
-                "spec_limit",
-                "conformance_pct",
-                "open_loop_p50",
-                "open_loop_p95",
-                "p95_diff",
-                "p95_diff_ci_lo",
-                "p95_diff_ci_hi",
-                "p99_diff",
-                "p99_diff_ci_lo",
-                "p99_diff_ci_hi",
-                "holes_conformance_pct",
-                "holes_conformance_diff_pct",
-                "holes_conformance_diff_ci_lo",
-                "holes_conformance_diff_ci_hi",
-                "mean_iterations",
-                "mean_iterations_diff",
-                "mean_iterations_diff_ci_lo",
-                "mean_iterations_diff_ci_hi",
-                "first_look_pct",
-                "first_look_conformance_pct",
-                "corrected_conformance_pct",
-                "not_converged_pct"});
+    std::vector<std::string> header = {"scenario", "metric", "unit", "n"};
+    for (const char* name : {"mean", "p95", "p99"}) AddEstimateColumns(&header, name);
+    header.insert(header.end(), {"max", "spec_limit"});
+    AddEstimateColumns(&header, "conformance_pct");
+    header.insert(header.end(), {"open_loop_p50", "open_loop_p95"});
+    for (const char* name : {"p95_diff", "p99_diff"}) AddEstimateColumns(&header, name);
+    for (const char* name : {"holes_conformance_pct", "holes_conformance_diff_pct",
+                             "mean_iterations", "mean_iterations_diff"}) {
+      AddEstimateColumns(&header, name);
+    }
+    header.insert(header.end(), {"first_look_pct", "first_look_conformance_pct",
+                                 "corrected_conformance_pct", "not_converged_pct", "u_flags"});
+    csv.Header(header);
+    const UncertaintySettings& unc = study.uncertainty;
     for (std::size_t s = 0; s < runs.size(); ++s) {
       const RunStatistics& st = runs[s].result.statistics;
       const HoleCounts counts = st.PanelCounts();
@@ -188,14 +168,21 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
         const Metric metric = settings.metrics[m];
         const MetricStatistics& stat = st.Panel(Stage::kCompensated, metric);
         const MetricStatistics& open = st.Panel(Stage::kOpenLoop, metric);
+        std::vector<std::string> flags;
         csv.Text(settings.variants[s].name).Text(MetricName(metric)).Text(MetricUnit(metric));
         csv.Integer(stat.count());
         if (stat.count() == 0) {
-          for (int k = 0; k < 4; ++k) csv.Empty();
+          for (int k = 0; k < 3 * 4 + 1; ++k) csv.Empty();
         } else {
-          csv.Number(stat.moments().Mean());
-          WriteQuantile(csv, stat, 0.95);
-          WriteQuantile(csv, stat, 0.99);
+          // The panel figures with their batch-means uncertainty, as in
+          // summary.csv; quantiles to their histogram's resolution.
+          WriteEstimate(csv, PanelMean(st, Stage::kCompensated, metric, unc.confidence), 0.0, unc,
+                        "mean", &flags);
+          for (const std::size_t q : {kP95Index, kP99Index}) {
+            const Estimate e = PanelQuantile(st, Stage::kCompensated, metric, q, unc.confidence);
+            WriteEstimate(csv, e, stat.histogram().ResolutionAt(e.value) / 100.0, unc,
+                          q == kP95Index ? "p95" : "p99", &flags);
+          }
           csv.Number(stat.moments().Max());
         }
         if (const auto limit = stat.spec_limit()) {
@@ -203,10 +190,11 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
         } else {
           csv.Empty();
         }
-        if (const auto pct = stat.ConformancePct()) {
-          csv.Number(*pct);
+        if (stat.ConformancePct()) {
+          WriteEstimate(csv, PanelConformancePct(st, Stage::kCompensated, metric, unc.confidence),
+                        0.0, unc, "conformance_pct", &flags);
         } else {
-          csv.Empty();
+          csv.Empty().Empty().Empty().Empty();
         }
         if (open.count() == 0) {
           csv.Empty().Empty();
@@ -217,31 +205,34 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
         const bool comparable =
             stat.count() > 0 &&
             runs[0].result.statistics.Panel(Stage::kCompensated, metric).count() > 0;
-        // Per (sample, hole) values, bootstrapped by whole samples; the
-        // reference against itself is exactly 0.
+        // Per (sample, hole) values, bootstrapped by whole samples (u: the
+        // replicates' sd); the reference against itself is exactly 0.
         std::vector<QuantileDifference> d(2);
         if (comparable && s > 0) {
           d = PairedQuantileDifferences(runs[0].result.values[m], runs[s].result.values[m],
                                         {0.95, 0.99}, resamples, confidence, study.seed, holes);
         }
         if (comparable) p95_diff[s].push_back(d[0]);
-        for (const QuantileDifference& q : d) {
+        for (std::size_t q = 0; q < d.size(); ++q) {
           if (comparable) {
-            csv.Number(q.estimate).Number(q.ci_lo).Number(q.ci_hi);
+            WriteEstimate(csv, DifferenceEstimate(d[q]), 0.0, unc, q == 0 ? "p95_diff" : "p99_diff",
+                          &flags);
           } else {
-            csv.Empty().Empty().Empty();
+            csv.Empty().Empty().Empty().Empty();
           }
         }
-        csv.Number(Pct(counts.conforming, counts.attempts));
-        Interval(csv, conformance_diff[s].paired);
-        csv.Number(counts.drilled > 0 ? static_cast<double>(counts.corrections) /
-                                            static_cast<double>(counts.drilled)
-                                      : 0.0);
-        Interval(csv, iterations_diff[s].paired);
+        WriteEstimate(csv, HolesConformancePct(st, unc.confidence), 0.0, unc,
+                      "holes_conformance_pct", &flags);
+        WriteEstimate(csv, DifferenceEstimate(conformance_diff[s].paired), 0.0, unc,
+                      "holes_conformance_diff_pct", &flags);
+        WriteEstimate(csv, MeanIterations(st, unc.confidence), 0.0, unc, "mean_iterations", &flags);
+        WriteEstimate(csv, DifferenceEstimate(iterations_diff[s].paired), 0.0, unc,
+                      "mean_iterations_diff", &flags);
         csv.Number(
             Pct(st.converged_after().empty() ? 0 : st.converged_after()[0], counts.attempts));
         csv.Number(split[s].first_look_pct).Number(split[s].corrected_pct);
         csv.Number(Pct(counts.not_converged, counts.attempts));
+        WriteFlags(csv, flags);
         csv.EndRow();
       }
     }

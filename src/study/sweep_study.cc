@@ -226,11 +226,10 @@ StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
           for (int k = 0; k < 4 * 3 + 1; ++k) csv.Empty();
           continue;
         }
-        // Indices 1 and 2 of kPanelQuantiles: the p95 and the p99.
-        for (const std::size_t q : {std::size_t{1}, std::size_t{2}}) {
+        for (const std::size_t q : {kP95Index, kP99Index}) {
           const Estimate e = PanelQuantile(p.statistics, Stage::kCompensated, m, q, unc.confidence);
           WriteEstimate(csv, e, s.histogram().ResolutionAt(e.value) / 100.0, unc,
-                        name + (q == 1 ? "p95" : "p99") + unit, &flags);
+                        name + (q == kP95Index ? "p95" : "p99") + unit, &flags);
         }
         csv.Number(s.moments().Max());
         if (s.ConformancePct()) {
@@ -250,8 +249,6 @@ StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
       WriteFlags(csv, flags);
       csv.EndRow();
     };
-    static_assert(kPanelQuantiles[1] == 0.95 && kPanelQuantiles[2] == 0.99,
-                  "kPanelQuantiles order");
     for (const auto& row : grid) {
       for (const SweepPoint& p : row) write_point(p, "grid");
     }

@@ -72,8 +72,8 @@ TEST(LayoutStudy, MonteCarloFrameErrorMatchesTheClosedForm) {
 // them: they amplify the reference-hole error so much that the layout's
 // own variability dominates the difference and pairing gains little.
 TEST(LayoutStudy, PairedIntervalsAreMuchNarrowerThanUnpaired) {
-  const fs::path directory = fs::temp_directory_path() / "posebudget_layout_study";
-  fs::remove_all(directory);
+  const testing::TempDirectory temp("posebudget");
+  const fs::path directory = temp.path();
   const auto result = testing::RunPosebudget(
       "run " + kSource + "/studies/layouts.yaml --samples 150 --quiet --out " + directory.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -105,7 +105,6 @@ TEST(LayoutStudy, PairedIntervalsAreMuchNarrowerThanUnpaired) {
   for (const CsvRow& row : loo)
     unusable += row.fields[0] == "three_clustered" && row.fields[4] == "false";
   EXPECT_EQ(unusable, 3 * 3);
-  fs::remove_all(directory);
 }
 
 // A small layout study written next to its reports, with the shared configs
@@ -146,8 +145,8 @@ fs::path WriteSmallLayoutStudy(const fs::path& directory, bool sensitivity) {
 // consistent (ci_lo <= value <= ci_hi, u >= 0) and identical for 1 and 2
 // threads; with fewer samples than batches needed, u is empty and flagged.
 TEST(LayoutStudy, ReportsCarryUncertaintyIdenticalForAnyThreadCount) {
-  const fs::path root = fs::temp_directory_path() / "posebudget_layout_uncertainty";
-  fs::remove_all(root);
+  const testing::TempDirectory temp("posebudget");
+  const fs::path root = temp.path();
   const fs::path study = WriteSmallLayoutStudy(root, false);
   const char* kReports[] = {"layouts.csv", "leave_one_out.csv"};
   for (const int threads : {1, 2}) {
@@ -212,7 +211,6 @@ TEST(LayoutStudy, ReportsCarryUncertaintyIdenticalForAnyThreadCount) {
     EXPECT_NE(rows[r].fields[at("u_flags")].find("p95_u:"), std::string::npos);
   }
   testing::CheckEstimateColumns(rows, "layouts.csv (10 samples)");
-  fs::remove_all(root);
 }
 
 }  // namespace

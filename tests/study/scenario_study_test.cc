@@ -107,9 +107,9 @@ TEST_F(ScenarioStudyTest, UnchangedOverrideReproducesTheReferenceAndThreadsAgree
                                "holes_conformance_pct", "mean_iterations", "first_look_pct"}) {
       EXPECT_EQ(at(same, column), at(reference, column)) << column;
     }
-    for (const char* column :
-         {"p95_diff", "p95_diff_ci_lo", "p95_diff_ci_hi", "p99_diff", "holes_conformance_diff_pct",
-          "holes_conformance_diff_ci_lo", "holes_conformance_diff_ci_hi", "mean_iterations_diff"}) {
+    for (const char* column : {"p95_diff", "p95_diff_ci_lo", "p95_diff_ci_hi", "p99_diff",
+                               "holes_conformance_diff_pct", "holes_conformance_diff_pct_ci_lo",
+                               "holes_conformance_diff_pct_ci_hi", "mean_iterations_diff"}) {
       EXPECT_EQ(std::stod(at(same, column)), 0.0) << column;
     }
   }

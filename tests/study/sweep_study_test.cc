@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 // tolerance or than the Monte Carlo uncertainty of the crossing; every
 // figure carries a consistent u and CI, identical for 1 and 2 threads.
 TEST(SweepStudy, AllocationBracketsTheCrossingWithItsUncertainty) {
-  const fs::path directory = fs::temp_directory_path() / "posebudget_sweep_study";
-  fs::remove_all(directory);
+  const testing::TempDirectory temp("posebudget");
+  const fs::path directory = temp.path();
   for (const int threads : {1, 2}) {
     const auto result = testing::RunPosebudget(
         "run " + std::string(POSEBUDGET_SOURCE_DIR) +
@@ -97,7 +97,6 @@ TEST(SweepStudy, AllocationBracketsTheCrossingWithItsUncertainty) {
   EXPECT_GE(u, crossing_u - 0.001);
   EXPECT_LE(number("allocated_value_ci_lo"), value);
   EXPECT_GE(number("allocated_value_ci_hi"), value);
-  fs::remove_all(directory);
 }
 
 }  // namespace
