@@ -1,5 +1,6 @@
 #include "optimisation/layout_objective.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -58,6 +59,38 @@ const char* FrameErrorComponentName(FrameErrorComponent component) {
   return component == FrameErrorComponent::kInPlane ? "inplane" : "3d";
 }
 
+namespace {
+
+// The mean squares at one point, from the covariance `c` of [dt; dtheta]
+// with dt the translation error at a point p0 and r = x - p0 (the header's
+// closed form; not clamped at 0).
+void PointMeanSquares(const Mat6& c, const Vec3& r, const Vec3& n, double* ms3,
+                      double* inplane) {
+  const Mat3 ctt = c.topLeftCorner<3, 3>();
+  const Mat3 ctq = c.topRightCorner<3, 3>();
+  const Mat3 cqq = c.bottomRightCorner<3, 3>();
+  const Mat3 cqt = ctq.transpose();
+  const Vec3 w(cqt(1, 2) - cqt(2, 1), cqt(2, 0) - cqt(0, 2), cqt(0, 1) - cqt(1, 0));
+  *ms3 = ctt.trace() - 2.0 * r.dot(w) + r.squaredNorm() * cqq.trace() - r.dot(cqq * r);
+  const Vec3 m = n.cross(r);
+  *inplane = *ms3 - (n.dot(ctt * n) - 2.0 * n.dot(ctq * m) + m.dot(cqq * m));
+}
+
+// The 21 distinct entries of the symmetric 6x6 covariance the closed form
+// reads: the upper triangles of the tt and qq blocks and all of tq.
+constexpr int kEntryRow[21] = {0, 0, 0, 1, 1, 2, 0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 5};
+constexpr int kEntryCol[21] = {0, 1, 2, 1, 2, 2, 3, 4, 5, 3, 4, 5, 3, 4, 5, 3, 4, 5, 4, 5, 5};
+
+Mat3 Skew(const Vec3& v) {
+  Mat3 m;
+  m << 0.0, -v.z(), v.y(),  //
+      v.z(), 0.0, -v.x(),   //
+      -v.y(), v.x(), 0.0;
+  return m;
+}
+
+}  // namespace
+
 LayoutObjective::LayoutObjective(const std::vector<DrillHole>& drill_holes,
                                  ReferencePointErrorModel model, LayoutObjectiveKind kind,
                                  FrameErrorComponent component)
@@ -68,40 +101,122 @@ LayoutObjective::LayoutObjective(const std::vector<DrillHole>& drill_holes,
       component_(component),
       mean_squares_(2 * drill_holes.size()) {
   if (drill_holes.empty()) throw std::invalid_argument("LayoutObjective: no drill holes");
-  for (std::size_t h = 0; h < drill_holes.size(); ++h) {
-    holes_.col(static_cast<Eigen::Index>(h)) = drill_holes[h].o_T_h.translation();
-    normals_.col(static_cast<Eigen::Index>(h)) = drill_holes[h].o_T_h.linear().col(2);
+  const Eigen::Index holes = static_cast<Eigen::Index>(drill_holes.size());
+  for (Eigen::Index h = 0; h < holes; ++h) {
+    holes_.col(h) = drill_holes[static_cast<std::size_t>(h)].o_T_h.translation();
+    normals_.col(h) = drill_holes[static_cast<std::size_t>(h)].o_T_h.linear().col(2);
+  }
+  // The closed form is linear in the covariance: its coefficients at each
+  // hole are its values for the covariance with one distinct entry 1.
+  anchor_ = holes_.rowwise().mean();
+  features_3d_.resize(holes, 21);
+  features_inplane_.resize(holes, 21);
+  for (int j = 0; j < 21; ++j) {
+    Mat6 basis = Mat6::Zero();
+    const int row = kEntryRow[j], col = kEntryCol[j];
+    basis(row, col) = 1.0;
+    if ((col < 3 || row >= 3) && row != col) basis(col, row) = 1.0;  // symmetric tt, qq
+    for (Eigen::Index h = 0; h < holes; ++h) {
+      PointMeanSquares(basis, holes_.col(h) - anchor_, normals_.col(h), &features_3d_(h, j),
+                       &features_inplane_(h, j));
+    }
+  }
+  tracker_on_ = !model_.tracker.noise().IsOff();
+  l_T_o_ = model_.tracker.w_T_l().inverse(Eigen::Isometry) * model_.w_T_o;
+  o_R_l_ = model_.w_T_o.linear().transpose() * model_.tracker.w_T_l().linear();
+}
+
+// ReferencePointErrorModel::DesignCovariance with the frames composed once:
+// R^T (m2 (I - R n n^T R^T)) R = m2 (I - n n^T), and the tracker's part
+// R^T w_R_l S w_R_l^T R.
+void LayoutObjective::FillCovariances(const std::vector<Vec3>& positions,
+                                      const std::vector<Vec3>& normals) const {
+  covariances_.resize(positions.size());
+  const double m2 = model_.manufacturing_sd_mm * model_.manufacturing_sd_mm;
+  const double a2 = model_.adapter_sd_mm * model_.adapter_sd_mm;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const Vec3& n = normals[i];
+    Mat3 c = -m2 * (n * n.transpose());
+    c.diagonal().array() += m2 + a2;
+    if (tracker_on_) {
+      c.noalias() +=
+          o_R_l_ * model_.tracker.StationCovariance(l_T_o_ * positions[i]) * o_R_l_.transpose();
+    }
+    covariances_[i] = c;
   }
 }
 
+// RigidFitCovariance (geometry/rigid_fit_covariance.h) with the rotation I,
+// in fixed-size blocks: with q_i = p_i - c and the inertia A,
+//   Ctt = sum S_i / k^2,  Ctq = (sum S_i [q_i]x^T) A^-1 / k,
+//   Cqq = A^-1 (sum [q_i]x S_i [q_i]x^T) A^-1,
+// then moved from the layout's centroid c to the anchor (dt_a = dt - [a - c]x
+// dtheta).
 bool LayoutObjective::MeanSquares(const std::vector<Vec3>& positions,
-                                  const std::vector<Mat3>& covariances, double* per_hole) const {
-  const Eigen::Index k = static_cast<Eigen::Index>(positions.size());
-  if (k < 3) return false;
-  points_.resize(3, k);
-  for (Eigen::Index i = 0; i < k; ++i) points_.col(i) = positions[static_cast<std::size_t>(i)];
-  Mat6 c;
-  try {
-    c = RigidFitCovariance(points_, Mat3::Identity(), covariances);
-  } catch (const std::invalid_argument&) {
-    return false;  // (nearly) collinear: no frame
+                                  const std::vector<Mat3>& covariances, double* ms_3d,
+                                  double* ms_inplane) const {
+  const std::size_t k = positions.size();
+  if (k < 3 || covariances.size() != k) return false;
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : positions) centroid += p;
+  centroid /= static_cast<double>(k);
+  Mat3 inertia = Mat3::Zero();
+  for (const Vec3& p : positions) {
+    const Vec3 q = p - centroid;
+    inertia.noalias() -= q * q.transpose();
+    inertia.diagonal().array() += q.squaredNorm();
   }
-  const Vec3 centroid = points_.rowwise().mean();
-  const Mat3 ctt = c.topLeftCorner<3, 3>();
-  const Mat3 ctq = c.topRightCorner<3, 3>();
-  const Mat3 cqq = c.bottomRightCorner<3, 3>();
-  const Mat3 cqt = ctq.transpose();
-  const Vec3 w(cqt(1, 2) - cqt(2, 1), cqt(2, 0) - cqt(0, 2), cqt(0, 1) - cqt(1, 0));
-  const double tr_tt = ctt.trace(), tr_qq = cqq.trace();
+  // Degenerate as RigidFitCovariance has it: smallest eigenvalue of A at or
+  // below 1e-12 times the largest. Cheaply sure when det / (sum of the
+  // principal 2x2 minors) (<= the smallest) exceeds 1e-12 trace (>= the
+  // largest); otherwise the eigenvalues decide.
+  const Mat3& a = inertia;
+  const double c00 = a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2);
+  const double c11 = a(0, 0) * a(2, 2) - a(0, 2) * a(0, 2);
+  const double c22 = a(0, 0) * a(1, 1) - a(0, 1) * a(0, 1);
+  const double c01 = a(0, 2) * a(1, 2) - a(0, 1) * a(2, 2);
+  const double c02 = a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1);
+  const double c12 = a(0, 1) * a(0, 2) - a(0, 0) * a(1, 2);
+  const double det = a(0, 0) * c00 + a(0, 1) * c01 + a(0, 2) * c02;
+  Mat3 inverse;
+  if (det > 1.01e-12 * a.trace() * (c00 + c11 + c22)) {
+    inverse << c00, c01, c02, c01, c11, c12, c02, c12, c22;
+    inverse /= det;
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eigen(inertia);
+    const Vec3 lambda = eigen.eigenvalues();  // ascending
+    if (!(lambda[0] > 1e-12 * lambda[2])) return false;  // (nearly) collinear: no frame
+    inverse = eigen.eigenvectors() * lambda.cwiseInverse().asDiagonal() *
+              eigen.eigenvectors().transpose();
+  }
+  Mat3 sum = Mat3::Zero(), cross = Mat3::Zero(), rotational = Mat3::Zero();
+  for (std::size_t i = 0; i < k; ++i) {
+    const Mat3 skew = Skew(positions[i] - centroid);
+    const Mat3 s_skew_t = covariances[i] * skew.transpose();
+    sum += covariances[i];
+    cross += s_skew_t;
+    rotational.noalias() += skew * s_skew_t;
+  }
+  const double inv_k = 1.0 / static_cast<double>(k);
+  const Mat3 cqq = inverse * rotational * inverse;
+  const Mat3 ctq = inv_k * cross * inverse;
+  const Mat3 d = Skew(anchor_ - centroid);
+  const Mat3 ctq_a = ctq - d * cqq;
+  const Mat3 ctt_a = (inv_k * inv_k) * sum - ctq * d.transpose() - d * ctq_a.transpose();
+  Eigen::Matrix<double, 21, 1> entries;
+  entries << ctt_a(0, 0), ctt_a(0, 1), ctt_a(0, 2), ctt_a(1, 1), ctt_a(1, 2), ctt_a(2, 2),
+      ctq_a(0, 0), ctq_a(0, 1), ctq_a(0, 2), ctq_a(1, 0), ctq_a(1, 1), ctq_a(1, 2), ctq_a(2, 0),
+      ctq_a(2, 1), ctq_a(2, 2), cqq(0, 0), cqq(0, 1), cqq(0, 2), cqq(1, 1), cqq(1, 2), cqq(2, 2);
   const Eigen::Index holes = holes_.cols();
-  for (Eigen::Index h = 0; h < holes; ++h) {
-    const Vec3 r = holes_.col(h) - centroid;
-    const double ms3 = tr_tt - 2.0 * r.dot(w) + r.squaredNorm() * tr_qq - r.dot(cqq * r);
-    const Vec3 n = normals_.col(h);
-    const Vec3 m = n.cross(r);
-    const double normal_part = n.dot(ctt * n) - 2.0 * n.dot(ctq * m) + m.dot(cqq * m);
-    per_hole[h] = std::max(0.0, ms3);
-    per_hole[holes + h] = std::max(0.0, ms3 - normal_part);
+  if (ms_3d != nullptr) {
+    Eigen::Map<Eigen::VectorXd> out(ms_3d, holes);
+    out.noalias() = features_3d_ * entries;
+    out = out.cwiseMax(0.0);
+  }
+  if (ms_inplane != nullptr) {
+    Eigen::Map<Eigen::VectorXd> out(ms_inplane, holes);
+    out.noalias() = features_inplane_ * entries;
+    out = out.cwiseMax(0.0);
   }
   return true;
 }
@@ -126,32 +241,29 @@ double LayoutObjective::Aggregate(const double* mean_squares) const {
 
 double LayoutObjective::EvaluateWithCovariances(const std::vector<Vec3>& positions,
                                                 const std::vector<Mat3>& covariances) const {
-  if (!MeanSquares(positions, covariances, mean_squares_.data())) {
+  double* ms = mean_squares_.data();
+  const bool is_3d = component_ == FrameErrorComponent::k3d;
+  if (!MeanSquares(positions, covariances, is_3d ? ms : nullptr,
+                   is_3d ? nullptr : ms + hole_count())) {
     return kDegenerateLayoutObjective;
   }
-  return Aggregate(mean_squares_.data());
+  return Aggregate(ms);
 }
 
 double LayoutObjective::Evaluate(const std::vector<Vec3>& positions,
                                  const std::vector<Vec3>& normals) const {
-  covariances_.resize(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    covariances_[i] = model_.DesignCovariance(positions[i], normals[i]);
-  }
+  FillCovariances(positions, normals);
   return EvaluateWithCovariances(positions, covariances_);
 }
 
 bool LayoutObjective::HoleRms(const std::vector<Vec3>& positions, const std::vector<Vec3>& normals,
                               double* rms) const {
-  covariances_.resize(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    covariances_[i] = model_.DesignCovariance(positions[i], normals[i]);
+  FillCovariances(positions, normals);
+  const bool is_3d = component_ == FrameErrorComponent::k3d;
+  if (!MeanSquares(positions, covariances_, is_3d ? rms : nullptr, is_3d ? nullptr : rms)) {
+    return false;
   }
-  if (!MeanSquares(positions, covariances_, mean_squares_.data())) return false;
-  const int holes = hole_count();
-  const double* ms =
-      component_ == FrameErrorComponent::k3d ? mean_squares_.data() : mean_squares_.data() + holes;
-  for (int h = 0; h < holes; ++h) rms[h] = std::sqrt(ms[h]);
+  for (int h = 0; h < hole_count(); ++h) rms[h] = std::sqrt(rms[h]);
   return true;
 }
 
@@ -159,14 +271,11 @@ bool LayoutObjective::HoleMeanSquares(const std::vector<Vec3>& positions,
                                       const std::vector<Vec3>& normals,
                                       std::vector<double>* mean_square_3d,
                                       std::vector<double>* mean_square_inplane) const {
-  std::vector<Mat3> covariances;
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    covariances.push_back(model_.DesignCovariance(positions[i], normals[i]));
-  }
-  std::vector<double> both(2 * static_cast<std::size_t>(hole_count()));
-  if (!MeanSquares(positions, covariances, both.data())) return false;
-  mean_square_3d->assign(both.begin(), both.begin() + hole_count());
-  mean_square_inplane->assign(both.begin() + hole_count(), both.end());
+  FillCovariances(positions, normals);
+  double* ms = mean_squares_.data();
+  if (!MeanSquares(positions, covariances_, ms, ms + hole_count())) return false;
+  mean_square_3d->assign(ms, ms + hole_count());
+  mean_square_inplane->assign(ms + hole_count(), ms + 2 * hole_count());
   return true;
 }
 

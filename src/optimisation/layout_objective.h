@@ -82,8 +82,11 @@ class LayoutObjective {
   const PointSet& drill_positions() const { return holes_; }
 
  private:
+  // The mean squares of the selected components at every drill hole into
+  // ms_3d and/or ms_inplane (either may be null); false when degenerate.
   bool MeanSquares(const std::vector<Vec3>& positions, const std::vector<Mat3>& covariances,
-                   double* per_hole) const;
+                   double* ms_3d, double* ms_inplane) const;
+  void FillCovariances(const std::vector<Vec3>& positions, const std::vector<Vec3>& normals) const;
   double Aggregate(const double* mean_squares) const;
 
   PointSet holes_;    // drill-hole centres in O
@@ -91,7 +94,16 @@ class LayoutObjective {
   ReferencePointErrorModel model_;
   LayoutObjectiveKind kind_;
   FrameErrorComponent component_;
-  mutable PointSet points_;
+  // Precomputed. The frame error's covariance is taken about the drill
+  // holes' centroid `anchor_` (fixed, unlike the layout's centroid); each
+  // hole's mean squares are then linear in its 21 distinct entries, with
+  // per-hole coefficients (rows of features_3d_, features_inplane_).
+  Vec3 anchor_ = Vec3::Zero();
+  Eigen::Matrix<double, Eigen::Dynamic, 21> features_3d_, features_inplane_;
+  // The tracker's part of a design-frame covariance: o_R_l S(l_T_o p) o_R_l^T.
+  bool tracker_on_ = false;
+  Pose l_T_o_ = Pose::Identity();
+  Mat3 o_R_l_ = Mat3::Identity();
   mutable std::vector<Mat3> covariances_;
   mutable std::vector<double> mean_squares_;
 };
