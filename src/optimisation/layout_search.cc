@@ -31,9 +31,8 @@ struct ContinuousProblem {
     // after the other: map it once.
     if (std::equal(mapped.begin(), mapped.end(), x)) return;
     for (int i = 0; i < k; ++i) {
-      const Vec2 uv(x[2 * i], x[2 * i + 1]);
-      positions[static_cast<std::size_t>(i)] = surface->Point(uv);
-      normals[static_cast<std::size_t>(i)] = surface->Normal(uv);
+      surface->PointAndNormal(Vec2(x[2 * i], x[2 * i + 1]), &positions[static_cast<std::size_t>(i)],
+                              &normals[static_cast<std::size_t>(i)]);
     }
     mapped.assign(x, x + 2 * k);
   }
@@ -50,11 +49,12 @@ struct ContinuousProblem {
       g[c++] = d;
     }
     for (int i = 0; i < k; ++i) {
+      // The nearest by squared distance, one square root (the same value).
       const double nearest = (drill_holes.colwise() - positions[static_cast<std::size_t>(i)])
                                  .colwise()
-                                 .norm()
+                                 .squaredNorm()
                                  .minCoeff();
-      g[c++] = surface->keep_out.drill_hole_mm - nearest;
+      g[c++] = surface->keep_out.drill_hole_mm - std::sqrt(nearest);
     }
     // Spacing: one constraint per hole, its nearest neighbour (k constraints
     // instead of k(k-1)/2 pairs: COBYLA's work grows with their number).

@@ -11,11 +11,11 @@ constexpr double kPi = 3.14159265358979323846;
 
 double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& p) {
+double SegmentSquaredDistance(const Vec2& a, const Vec2& b, const Vec2& p) {
   const Vec2 ab = b - a;
   const double length2 = ab.squaredNorm();
   const double t = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
+  return (a + t * ab - p).squaredNorm();
 }
 
 bool SegmentsCross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
@@ -56,6 +56,18 @@ Vec3 WorkpieceSurface::Point(const Vec2& uv) const {
   if (kind_ == Kind::kPlane) return origin_ + uv.x() * e1_ + uv.y() * d_;
   const double phi = uv.x() / radius_mm_;
   return origin_ + uv.y() * d_ + radius_mm_ * (std::cos(phi) * e1_ + std::sin(phi) * e2_);
+}
+
+void WorkpieceSurface::PointAndNormal(const Vec2& uv, Vec3* point_mm, Vec3* normal) const {
+  if (kind_ == Kind::kPlane) {
+    *point_mm = origin_ + uv.x() * e1_ + uv.y() * d_;
+    *normal = e2_;
+    return;
+  }
+  const double phi = uv.x() / radius_mm_;
+  const Vec3 radial = std::cos(phi) * e1_ + std::sin(phi) * e2_;
+  *point_mm = origin_ + uv.y() * d_ + radius_mm_ * radial;
+  *normal = towards_axis_ ? Vec3(-radial) : radial;
 }
 
 Vec3 WorkpieceSurface::Normal(const Vec2& uv) const {
@@ -105,10 +117,13 @@ bool PolygonContains(const std::vector<Vec2>& polygon, const Vec2& p) {
 }
 
 double PolygonSignedDistance(const std::vector<Vec2>& polygon, const Vec2& p) {
-  double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    d = std::min(d, SegmentDistance(polygon[i], polygon[(i + 1) % polygon.size()], p));
+  // The nearest edge by squared distance, one square root (the same value:
+  // the square root is monotonic and correctly rounded).
+  double d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    d2 = std::min(d2, SegmentSquaredDistance(polygon[j], polygon[i], p));
   }
+  const double d = std::sqrt(d2);
   return PolygonContains(polygon, p) ? -d : d;
 }
 

@@ -56,6 +56,8 @@ class WorkpieceSurface {
 
   Vec3 Point(const Vec2& uv_mm) const;
   Vec3 Normal(const Vec2& uv_mm) const;  // unit, the reference holes' convention
+  // Both at once (the same values as Point and Normal).
+  void PointAndNormal(const Vec2& uv_mm, Vec3* point_mm, Vec3* normal) const;
   // The (u, v) of the surface point nearest to `point_mm` (u in (-pi R, pi R]
   // for the cylinder), and its distance to the surface.
   Vec2 Coordinates(const Vec3& point_mm, double* distance_mm = nullptr) const;
