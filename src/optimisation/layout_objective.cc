@@ -64,8 +64,7 @@ namespace {
 // The mean squares at one point, from the covariance `c` of [dt; dtheta]
 // with dt the translation error at a point p0 and r = x - p0 (the header's
 // closed form; not clamped at 0).
-void PointMeanSquares(const Mat6& c, const Vec3& r, const Vec3& n, double* ms3,
-                      double* inplane) {
+void PointMeanSquares(const Mat6& c, const Vec3& r, const Vec3& n, double* ms3, double* inplane) {
   const Mat3 ctt = c.topLeftCorner<3, 3>();
   const Mat3 ctq = c.topRightCorner<3, 3>();
   const Mat3 cqq = c.bottomRightCorner<3, 3>();
@@ -184,7 +183,7 @@ bool LayoutObjective::MeanSquares(const std::vector<Vec3>& positions,
     inverse /= det;
   } else {
     const Eigen::SelfAdjointEigenSolver<Mat3> eigen(inertia);
-    const Vec3 lambda = eigen.eigenvalues();  // ascending
+    const Vec3 lambda = eigen.eigenvalues();             // ascending
     if (!(lambda[0] > 1e-12 * lambda[2])) return false;  // (nearly) collinear: no frame
     inverse = eigen.eigenvectors() * lambda.cwiseInverse().asDiagonal() *
               eigen.eigenvectors().transpose();

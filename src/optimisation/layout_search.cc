@@ -12,6 +12,14 @@
 namespace posebudget {
 namespace {
 
+// The min-max polish (epigraph form) constrains only what is near active
+// at its start: the drill holes whose RMS is at least this fraction of the
+// worst's, and the zone, keep-out, spacing and box constraints within this
+// distance of their limit. Whatever ends violated joins, and the polish
+// resumes.
+constexpr double kPolishHoleFraction = 0.9;
+constexpr double kPolishMarginMm = 20.0;
+
 std::string HoleId(int i) { return "R" + std::to_string(i + 1); }
 
 // The continuous problem as NLopt sees it: x = [u1, v1, ..., uk, vk].
@@ -24,6 +32,10 @@ struct ContinuousProblem {
   std::int64_t evaluations = 0;
   std::vector<Vec3> positions, normals;
 
+  // The epigraph form: every constraint at the last point (the 3k above,
+  // then each drill hole's RMS), and which of them the polish sees.
+  std::vector<double> all_g;
+  std::vector<int> active;
   std::vector<double> penalty_g;
   std::vector<double> mapped;  // the x that positions and normals belong to
   void Map(const double* x) {
@@ -102,17 +114,25 @@ double PenaltyThunk(unsigned n, const double* x, double* grad, void* data) {
 // are smooth, and its optimum is the min-max layout.
 double EpigraphObjectiveThunk(unsigned n, const double* x, double*, void*) { return x[n - 1]; }
 
+// Every constraint at x into p->all_g (one objective evaluation).
+void AllConstraints(ContinuousProblem* p, const double* x) {
+  p->Constraints(x, p->all_g.data());
+  ++p->evaluations;
+  double* rms = p->all_g.data() + p->ConstraintCount();
+  if (!p->objective->HoleRms(p->positions, p->normals, rms)) {
+    std::fill(rms, rms + p->objective->hole_count(), kDegenerateLayoutObjective);
+  }
+}
+
 void EpigraphConstraintThunk(unsigned, double* result, unsigned n, const double* x, double*,
                              void* data) {
   auto* p = static_cast<ContinuousProblem*>(data);
-  p->Constraints(x, result);
-  ++p->evaluations;
-  double* rms = result + p->ConstraintCount();
-  const int holes = p->objective->hole_count();
-  if (!p->objective->HoleRms(p->positions, p->normals, rms)) {
-    for (int h = 0; h < holes; ++h) rms[h] = kDegenerateLayoutObjective;
+  AllConstraints(p, x);
+  const int geometric = p->ConstraintCount();
+  for (std::size_t j = 0; j < p->active.size(); ++j) {
+    const int c = p->active[j];
+    result[j] = p->all_g[static_cast<std::size_t>(c)] - (c < geometric ? 0.0 : x[n - 1]);
   }
-  for (int h = 0; h < holes; ++h) rms[h] -= x[n - 1];
 }
 
 // Runs `opt` from x, mapping NLopt's exceptions to a status.
@@ -211,6 +231,8 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
   problem.k = k;
   problem.positions.resize(static_cast<std::size_t>(k));
   problem.normals.resize(static_cast<std::size_t>(k));
+  problem.all_g.resize(
+      static_cast<std::size_t>(problem.ConstraintCount() + objective.hole_count()));
   problem.mapped.assign(static_cast<std::size_t>(2 * k), std::numeric_limits<double>::quiet_NaN());
 
   // Bounds: the box around every allowed zone.
@@ -282,31 +304,74 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
     local.set_maxeval(plain_budget);
     nlopt::result r = Optimise(local, x, &value, &error);
     if (epigraph && r > 0) {
-      // [x, t], t starting at the objective of x.
-      problem.Map(x.data());
+      // [x, t], t starting at the objective of x. COBYLA's work per step
+      // grows with the number of constraints (bounds included), so the
+      // polish sees only those near active (kPolishHoleFraction,
+      // kPolishMarginMm); a constraint left out that ends violated joins
+      // and the polish resumes from there, so the result meets them all.
+      const int geometric = problem.ConstraintCount();
+      const int all = geometric + objective.hole_count();
       std::vector<double> xt = x;
-      xt.push_back(objective.Evaluate(problem.positions, problem.normals));
-      std::vector<double> lower_t = lower, upper_t = upper;
-      lower_t.push_back(0.0);
-      upper_t.push_back(std::max(10.0 * xt.back(), 1.0));
-      std::vector<double> tolerances_t = tolerances;
-      tolerances_t.resize(tolerances.size() + static_cast<std::size_t>(objective.hole_count()),
-                          1e-9);
+      AllConstraints(&problem, x.data());
+      xt.push_back(*std::max_element(problem.all_g.begin() + geometric, problem.all_g.end()));
+      std::vector<bool> in(static_cast<std::size_t>(all), false);
+      for (int c = 0; c < all; ++c) {
+        const double v = problem.all_g[static_cast<std::size_t>(c)];
+        in[static_cast<std::size_t>(c)] =
+            c < geometric ? v > -kPolishMarginMm : v >= kPolishHoleFraction * xt.back();
+      }
+      // Bounds: only those near x (the t column has none: t >= RMS >= 0).
+      constexpr double kInf = std::numeric_limits<double>::infinity();
+      std::vector<double> lower_t(n + 1, -kInf), upper_t(n + 1, kInf);
+      for (unsigned i = 0; i < n; ++i) {
+        if (x[i] - lower[i] < kPolishMarginMm) lower_t[i] = lower[i];
+        if (upper[i] - x[i] < kPolishMarginMm) upper_t[i] = upper[i];
+      }
       std::vector<double> xtol(n, budget.position_tolerance_mm);
       xtol.push_back(1e-9);
-      nlopt::opt polish(nlopt::LN_COBYLA, n + 1);
-      polish.set_lower_bounds(lower_t);
-      polish.set_upper_bounds(upper_t);
-      polish.set_min_objective(EpigraphObjectiveThunk, &problem);
-      polish.add_inequality_mconstraint(EpigraphConstraintThunk, &problem, tolerances_t);
-      polish.set_xtol_abs(xtol);
       // Small first steps: the plain search has brought x close.
       std::vector<double> step(n, 2.0);
       step.push_back(0.01 * xt.back());
-      polish.set_initial_step(step);
-      polish.set_maxeval(std::max(1, budget.local_evaluations - plain_budget));
-      r = Optimise(polish, xt, &value, &error);
+      int remaining = std::max(1, budget.local_evaluations - plain_budget);
+      while (true) {
+        problem.active.clear();
+        std::vector<double> tolerances_t;
+        for (int c = 0; c < all; ++c) {
+          if (!in[static_cast<std::size_t>(c)]) continue;
+          problem.active.push_back(c);
+          tolerances_t.push_back(c < geometric ? tolerances[static_cast<std::size_t>(c)] : 1e-9);
+        }
+        nlopt::opt polish(nlopt::LN_COBYLA, n + 1);
+        polish.set_lower_bounds(lower_t);
+        polish.set_upper_bounds(upper_t);
+        polish.set_min_objective(EpigraphObjectiveThunk, &problem);
+        polish.add_inequality_mconstraint(EpigraphConstraintThunk, &problem, tolerances_t);
+        polish.set_xtol_abs(xtol);
+        polish.set_initial_step(step);
+        polish.set_maxeval(remaining);
+        r = Optimise(polish, xt, &value, &error);
+        remaining -= polish.get_numevals();
+        if (r < 0 || remaining <= 0) break;
+        // What was left out and is now violated joins.
+        AllConstraints(&problem, xt.data());
+        bool joined = false;
+        for (int c = 0; c < all; ++c) {
+          const double v = problem.all_g[static_cast<std::size_t>(c)];
+          if (!in[static_cast<std::size_t>(c)] &&
+              (c < geometric ? v > tolerances[static_cast<std::size_t>(c)]
+                             : v > xt.back() + 1e-9)) {
+            in[static_cast<std::size_t>(c)] = joined = true;
+          }
+        }
+        for (unsigned i = 0; i < n; ++i) {
+          if (xt[i] < lower[i] && lower_t[i] == -kInf) lower_t[i] = lower[i], joined = true;
+          if (xt[i] > upper[i] && upper_t[i] == kInf) upper_t[i] = upper[i], joined = true;
+        }
+        if (!joined) break;
+        for (unsigned i = 0; i < n; ++i) xt[i] = std::clamp(xt[i], lower[i], upper[i]);
+      }
       x.assign(xt.begin(), xt.begin() + n);
+      for (unsigned i = 0; i < n; ++i) x[i] = std::clamp(x[i], lower[i], upper[i]);
     }
 
     FoundLayout found;

@@ -8,7 +8,10 @@
 // same optima on the wing panel. COBYLA then refines the result with the
 // constraints as they are:
 // every hole inside a zone (signed distance to the nearest zone <= 0), clear
-// of every drill hole and of every other reference hole. Several starts,
+// of every drill hole and of every other reference hole; for the min-max
+// objective a polish in epigraph form follows, which constrains only what is
+// near active at its start and adds whatever ends violated (see
+// layout_search.cc). Several starts,
 // each with its own fixed seed (nlopt::srand), make the search multi-start
 // and deterministic.
 //

@@ -41,8 +41,13 @@ void BM_LayoutObjective(benchmark::State& state) {
 }
 BENCHMARK(BM_LayoutObjective)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
-// The whole continuous search (ISRES + COBYLA, one start) for 4 and 8 holes;
-// layouts_per_s counts objective evaluations per second of search.
+// The whole continuous search (CRS2-LM, then COBYLA, one start) for 4 and 8
+// holes. layouts_per_s: objective evaluations (every layout the search
+// evaluated: global, local and polish, SearchOutcome::evaluations) per
+// CPU-second of the search (kIsRate divides by the CPU time benchmark
+// measures, and the timed loop is the search alone). layouts_per_wall_s:
+// the same per second of the search's wall time, which on a shared machine
+// also counts the time other processes hold the core.
 void BM_LayoutSearch(benchmark::State& state) {
   const Study& study = Panel();
   const LayoutObjective objective(study.cell.workpiece.drill_holes, StudyReferenceErrorModel(study),
@@ -52,20 +57,17 @@ void BM_LayoutSearch(benchmark::State& state) {
   budget.global_evaluations = 20000;
   budget.local_evaluations = 6000;
   std::int64_t evaluations = 0;
-  double seconds = 0.0;
+  double wall_seconds = 0.0;
   for (auto _ : state) {
     const SearchOutcome outcome =
         SearchContinuousLayouts(objective, *study.workpiece_surface, study.workpiece_surface->zones,
                                 static_cast<int>(state.range(0)), budget);
     evaluations += outcome.evaluations;
-    seconds += outcome.seconds;
+    wall_seconds += outcome.seconds;
   }
-  // Per second of the search's wall time (on a shared machine that also
-  // counts the time other processes hold the core) and per second of this
-  // thread's CPU time (kIsRate divides by the CPU time benchmark measures).
-  state.counters["layouts_per_s"] = static_cast<double>(evaluations) / seconds;
-  state.counters["layouts_per_cpu_s"] =
+  state.counters["layouts_per_s"] =
       benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
+  state.counters["layouts_per_wall_s"] = static_cast<double>(evaluations) / wall_seconds;
   state.counters["layouts_per_search"] =
       static_cast<double>(evaluations) / static_cast<double>(state.iterations());
 }
