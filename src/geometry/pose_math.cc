@@ -46,6 +46,14 @@ Mat3 FrameFromZAndApproximateX(const Vec3& z_axis, const Vec3& approximate_x) {
   return r;
 }
 
+Mat3 Skew(const Vec3& v) {
+  Mat3 m;
+  m << 0.0, -v.z(), v.y(),  //
+      v.z(), 0.0, -v.x(),   //
+      -v.y(), v.x(), 0.0;
+  return m;
+}
+
 double DegToRad(double deg) { return deg * (M_PI / 180.0); }
 double RadToDeg(double rad) { return rad * (180.0 / M_PI); }
 

@@ -23,6 +23,9 @@ Mat3 NearestRotation(const Mat3& m);
 // length. Precondition: the two are not parallel.
 Mat3 FrameFromZAndApproximateX(const Vec3& z_axis, const Vec3& approximate_x);
 
+// The cross-product matrix: Skew(v) w = v x w.
+Mat3 Skew(const Vec3& v);
+
 double DegToRad(double deg);
 double RadToDeg(double rad);
 

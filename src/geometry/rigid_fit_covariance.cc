@@ -1,19 +1,13 @@
 #include "geometry/rigid_fit_covariance.h"
 
+#include "geometry/pose_math.h"
+
 #include <Eigen/Eigenvalues>
 #include <stdexcept>
 #include <string>
 
 namespace posebudget {
 namespace {
-
-Mat3 Skew(const Vec3& v) {
-  Mat3 m;
-  m << 0.0, -v.z(), v.y(),  //
-      v.z(), 0.0, -v.x(),   //
-      -v.y(), v.x(), 0.0;
-  return m;
-}
 
 void Check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("RigidFitCovariance: violated precondition: " + what);

@@ -1,5 +1,7 @@
 #include "optimisation/layout_objective.h"
 
+#include "geometry/pose_math.h"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -79,14 +81,6 @@ void PointMeanSquares(const Mat6& c, const Vec3& r, const Vec3& n, double* ms3, 
 // reads: the upper triangles of the tt and qq blocks and all of tq.
 constexpr int kEntryRow[21] = {0, 0, 0, 1, 1, 2, 0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 5};
 constexpr int kEntryCol[21] = {0, 1, 2, 1, 2, 2, 3, 4, 5, 3, 4, 5, 3, 4, 5, 3, 4, 5, 4, 5, 5};
-
-Mat3 Skew(const Vec3& v) {
-  Mat3 m;
-  m << 0.0, -v.z(), v.y(),  //
-      v.z(), 0.0, -v.x(),   //
-      -v.y(), v.x(), 0.0;
-  return m;
-}
 
 }  // namespace
 

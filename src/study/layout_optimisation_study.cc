@@ -226,15 +226,7 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
         if (stat.count() == 0) {
           for (int k = 0; k < 3 * 4; ++k) csv.Empty();
         } else {
-          // Batch-means uncertainties, as in summary.csv; quantiles to
-          // their histogram's resolution.
-          WriteEstimate(csv, PanelMean(s, Stage::kCompensated, metric, unc.confidence), 0.0, unc,
-                        "mean", &flags);
-          for (const std::size_t q : {kP95Index, kP99Index}) {
-            const Estimate p = PanelQuantile(s, Stage::kCompensated, metric, q, unc.confidence);
-            WriteEstimate(csv, p, stat.histogram().ResolutionAt(p.value) / 100.0, unc,
-                          q == kP95Index ? "p95" : "p99", &flags);
-          }
+          WritePanelMeanAndQuantiles(csv, s, metric, unc, &flags);
         }
         WriteEstimate(csv, HolesConformancePct(s, unc.confidence), 0.0, unc,
                       "holes_conformance_pct", &flags);

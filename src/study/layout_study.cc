@@ -39,16 +39,6 @@ void OptionalCell(CsvWriter& csv, const std::optional<double>& v) {
   }
 }
 
-// A compensated panel quantile with its batch-means uncertainty, printed to
-// the resolution its histogram supports (as summary.csv prints it).
-void WritePanelQuantile(CsvWriter& csv, const RunStatistics& s, Metric metric, std::size_t index,
-                        const UncertaintySettings& unc, const std::string& column,
-                        std::vector<std::string>* flags) {
-  const Estimate e = PanelQuantile(s, Stage::kCompensated, metric, index, unc.confidence);
-  const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
-  WriteEstimate(csv, e, stat.histogram().ResolutionAt(e.value) / 100.0, unc, column, flags);
-}
-
 }  // namespace
 
 std::int64_t LayoutSamples(const Study& study) {
@@ -121,10 +111,7 @@ StudyAnalysis AnalyseLayoutStudy(const Study& study, StudyProgress& progress) {
         } else {
           // The panel figures with their batch-means uncertainty, as in
           // summary.csv.
-          WriteEstimate(csv, PanelMean(s, Stage::kCompensated, metric, unc.confidence), 0.0, unc,
-                        "mean", &flags);
-          WritePanelQuantile(csv, s, metric, kP95Index, unc, "p95", &flags);
-          WritePanelQuantile(csv, s, metric, kP99Index, unc, "p99", &flags);
+          WritePanelMeanAndQuantiles(csv, s, metric, unc, &flags);
           csv.Number(stat.moments().Max());
         }
         OptionalCell(csv, stat.spec_limit());

@@ -134,6 +134,23 @@ Estimate DifferenceEstimate(const QuantileDifference& d) {
   return FromInterval(d.estimate, d.standard_error, d.ci_lo, d.ci_hi);
 }
 
+void WritePanelQuantile(CsvWriter& csv, const RunStatistics& s, Metric metric, std::size_t index,
+                        const UncertaintySettings& settings, const std::string& column,
+                        std::vector<std::string>* flags) {
+  const Estimate e = PanelQuantile(s, Stage::kCompensated, metric, index, settings.confidence);
+  const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
+  WriteEstimate(csv, e, stat.histogram().ResolutionAt(e.value) / 100.0, settings, column, flags);
+}
+
+void WritePanelMeanAndQuantiles(CsvWriter& csv, const RunStatistics& s, Metric metric,
+                                const UncertaintySettings& settings,
+                                std::vector<std::string>* flags) {
+  WriteEstimate(csv, PanelMean(s, Stage::kCompensated, metric, settings.confidence), 0.0, settings,
+                "mean", flags);
+  WritePanelQuantile(csv, s, metric, kP95Index, settings, "p95", flags);
+  WritePanelQuantile(csv, s, metric, kP99Index, settings, "p99", flags);
+}
+
 void WriteFlags(CsvWriter& csv, const std::vector<std::string>& flags) {
   std::string text;
   for (const std::string& f : flags) text += (text.empty() ? "" : ";") + f;

@@ -40,6 +40,17 @@ void AddEstimateColumns(std::vector<std::string>* header, const std::string& nam
 void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
                    const UncertaintySettings& settings, const std::string& column,
                    std::vector<std::string>* flags);
+// The compensated panel quantile kPanelQuantiles[index] of `metric` with
+// its batch-means uncertainty, printed to the resolution its histogram
+// supports (as summary.csv prints it), under `column`.
+void WritePanelQuantile(CsvWriter& csv, const RunStatistics& s, Metric metric, std::size_t index,
+                        const UncertaintySettings& settings, const std::string& column,
+                        std::vector<std::string>* flags);
+// The compensated panel mean, p95 and p99 of `metric` with their
+// uncertainty: the 12 cells of the columns "mean", "p95", "p99".
+void WritePanelMeanAndQuantiles(CsvWriter& csv, const RunStatistics& s, Metric metric,
+                                const UncertaintySettings& settings,
+                                std::vector<std::string>* flags);
 // A paired difference as an Estimate: its standard error is u.
 Estimate DifferenceEstimate(const DifferenceInterval& d);
 Estimate DifferenceEstimate(const QuantileDifference& d);

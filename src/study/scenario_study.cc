@@ -174,15 +174,7 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
         if (stat.count() == 0) {
           for (int k = 0; k < 3 * 4 + 1; ++k) csv.Empty();
         } else {
-          // The panel figures with their batch-means uncertainty, as in
-          // summary.csv; quantiles to their histogram's resolution.
-          WriteEstimate(csv, PanelMean(st, Stage::kCompensated, metric, unc.confidence), 0.0, unc,
-                        "mean", &flags);
-          for (const std::size_t q : {kP95Index, kP99Index}) {
-            const Estimate e = PanelQuantile(st, Stage::kCompensated, metric, q, unc.confidence);
-            WriteEstimate(csv, e, stat.histogram().ResolutionAt(e.value) / 100.0, unc,
-                          q == kP95Index ? "p95" : "p99", &flags);
-          }
+          WritePanelMeanAndQuantiles(csv, st, metric, unc, &flags);
           csv.Number(stat.moments().Max());
         }
         if (const auto limit = stat.spec_limit()) {

@@ -227,9 +227,8 @@ StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
           continue;
         }
         for (const std::size_t q : {kP95Index, kP99Index}) {
-          const Estimate e = PanelQuantile(p.statistics, Stage::kCompensated, m, q, unc.confidence);
-          WriteEstimate(csv, e, s.histogram().ResolutionAt(e.value) / 100.0, unc,
-                        name + (q == kP95Index ? "p95" : "p99") + unit, &flags);
+          WritePanelQuantile(csv, p.statistics, m, q, unc,
+                             name + (q == kP95Index ? "p95" : "p99") + unit, &flags);
         }
         csv.Number(s.moments().Max());
         if (s.ConformancePct()) {
