@@ -2,7 +2,9 @@
 // checks what a reader would see: no console error, no network request, every
 // chart drawn (a non-empty SVG per chart block, as many blocks as the study's
 // CSVs call for), and the headline numbers equal to the CSV cells they quote.
-// Saves a full-page screenshot per study and reports the page-open time.
+// Saves a full-page screenshot per study, and checks that the page opens
+// (navigation to the last chart drawn) within POSEBUDGET_BROWSER_OPEN_LIMIT_MS
+// (2000): see openLimitMs below for how that time is measured.
 //
 //   node report_test.mjs POSEBUDGET_BINARY SOURCE_DIR OUTPUT_DIR [study ...]
 //
@@ -42,6 +44,19 @@ try {
 // build runs this test too.
 const samples = process.env.POSEBUDGET_BROWSER_SAMPLES || '100';
 const studies = only.length ? only : ['baseline', 'budget', 'layouts', 'sweep'];
+
+// The page-open limit. The time is the best of `openLoads` loads of the same
+// page, each in a new tab: the test runs on a shared 2-core machine (CI, or
+// the other jobs of a ctest -j run), where one load can wait hundreds of ms
+// for a core, which says nothing about the page. The best load is the one
+// that waited least, i.e. closest to the page's own cost; a page that is
+// really too slow is slow in every load. Later loads are not helped by a
+// cache: each tab is a new renderer that compiles the page's scripts again
+// (Chromium's V8CompileDuration is the same in every load). The main-thread
+// CPU time of the best load is printed beside it, for comparing runs on a
+// busy machine.
+const openLimitMs = Number(process.env.POSEBUDGET_BROWSER_OPEN_LIMIT_MS || 2000);
+const openLoads = 3;
 
 function parseCsv(text) {
   // The reports' CSV: RFC 4180 quoting, one header row.
@@ -108,9 +123,36 @@ const context = await chromium.launchPersistentContext(userDataDir, {
   headless: true,
   viewport: { width: 1200, height: 900 },
   // No network here: without these Chromium keeps trying to reach its services.
+  // Chromium 15x also loads its address bar's suggestion popups (two WebUI
+  // pages, chrome://omnibox-popup.top-chrome/) for every new tab, in a renderer
+  // of their own: about 0.9 s of CPU that competed with each report page for the
+  // machine's cores and is no part of the page. Chromium merges repeated
+  // --disable-features switches, so Playwright's own list still applies.
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+         '--disable-background-networking', '--disable-component-update', '--disable-sync',
+         '--disable-features=WebUIOmniboxPopup,WebUIOmniboxAimPopup'],
 });
+// Opens pageUrl in a new tab and waits for the last chart: the wall time from
+// navigation to data-charts-done, and the CPU time of the page's main thread
+// over the tab's life (Chromium's ThreadTime metric). Console errors, page
+// errors and network requests go to problems. The caller closes the tab.
+async function openPage(pageUrl, problems) {
+  const page = await context.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
+  page.on('pageerror', (e) => problems.push('page error: ' + e.message));
+  page.on('request', (r) => { if (r.url() !== pageUrl) problems.push('network request: ' + r.url()); });
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Performance.enable');
+  const t0 = Date.now();
+  await page.goto(pageUrl, { waitUntil: 'load' });
+  await page.waitForSelector('body[data-charts-done]', { timeout: 120000 });
+  const openMs = Date.now() - t0;
+  const { metrics } = await cdp.send('Performance.getMetrics');
+  const cpuMs = Math.round(1000 * metrics.find((m) => m.name === 'ThreadTime').value);
+  await cdp.detach();
+  return { page, openMs, cpuMs };
+}
+
 const failures = [];
 const summary = [];
 try {
@@ -120,15 +162,10 @@ try {
     execFileSync(binary, ['run', studyFile, '--samples', samples, '--quiet', '--out', dir],
                  { stdio: ['ignore', 'ignore', 'inherit'] });
     const problems = [];
-    const page = await context.newPage();
     const pageUrl = pathToFileURL(path.join(dir, 'report.html')).href;
-    page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
-    page.on('pageerror', (e) => problems.push('page error: ' + e.message));
-    page.on('request', (r) => { if (r.url() !== pageUrl) problems.push('network request: ' + r.url()); });
-    const t0 = Date.now();
-    await page.goto(pageUrl, { waitUntil: 'load' });
-    await page.waitForSelector('body[data-charts-done]', { timeout: 120000 });
-    const openMs = Date.now() - t0;
+    // The first load is checked; every load counts for errors and the time.
+    const loads = [await openPage(pageUrl, problems)];
+    const { page } = loads[0];
     const result = await page.evaluate(() => {
       const charts = [...document.querySelectorAll('.chart-block .chart')].map((c) => {
         const svg = c.querySelector('svg');
@@ -178,8 +215,18 @@ try {
                               fullPage: true, clip: { x: 0, y: top, width: 1200, height: 1500 } });
     }
     await page.close();
+    while (loads.length < openLoads) {
+      const load = await openPage(pageUrl, problems);
+      await load.page.close();
+      loads.push(load);
+    }
+    const best = loads.reduce((a, b) => (b.openMs < a.openMs ? b : a));
+    if (best.openMs > openLimitMs) {
+      problems.push(`page open ${best.openMs} ms (best of ${openLoads} loads), limit ${openLimitMs} ms`);
+    }
     summary.push(`${study}: ${result.charts.length} charts, ${result.headlines.length} headlines, ` +
-                 `page open ${openMs} ms (charts rendered in ${result.renderMs} ms)`);
+                 `page open ${best.openMs} ms (best of ${loads.map((l) => l.openMs).join(', ')} ms; ` +
+                 `main-thread CPU ${best.cpuMs} ms; first load's charts rendered in ${result.renderMs} ms)`);
     if (problems.length) failures.push(...problems.map((p) => `${study}: ${p}`));
   }
 } finally {
