@@ -49,8 +49,21 @@ code, .mono { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-
 
 // Renders every chart block with vega-embed. Charts are SVG (sharp in print);
 // the actions menu offers "Save as SVG" and "Save as PNG" and nothing that
-// would need the network. The body's data-charts-done / data-render-ms tell
-// a test (or a curious user) that rendering finished and how long it took.
+// would need the network.
+//
+// Drawing all charts takes about a second for a 16-chart page (Vega-Lite's
+// compile, Vega's dataflow and the SVG, some 30-60 ms a chart), so the page
+// does not wait for them: it shows the text at once, draws the charts on the
+// first screen, then the others in document order, yielding every 100 ms or so
+// so that the page scrolls and answers meanwhile. A chart that
+// scrolls into view is drawn next, and printing draws all that are left
+// first (all of vega-embed's work here is promise jobs, which run before the
+// print's layout). Every chart is drawn in the end, without scrolling.
+//
+// The body's attributes tell a test (or a curious user) how it went:
+// data-open-ms when the first screen was shown with its charts (ms since
+// navigation start), data-charts-done / data-render-ms when the last chart
+// was drawn (ms since this script started), data-chart-failures.
 const char* kRunner = R"json(
 (function () {
   'use strict';
@@ -58,12 +71,18 @@ const char* kRunner = R"json(
   var data = JSON.parse(document.getElementById('report-data').textContent);
   var charts = JSON.parse(document.getElementById('report-charts').textContent);
   var failures = 0;
-  var jobs = charts.map(function (chart) {
+  var left = charts.length;
+  var queue = charts.slice();  // not yet started, in document order
+  var inView = {};             // chart id -> its block is on screen
+
+  function embed(chart) {
     var element = document.getElementById(chart.id);
     var spec = chart.spec;
     spec.datasets = {};
+    // Vega marks the rows it ingests and adds derived fields to them: each
+    // chart gets its own copy of each row (the rows are flat).
     chart.datasets.forEach(function (name) {
-      spec.datasets[name] = JSON.parse(JSON.stringify(data[name]));
+      spec.datasets[name] = data[name].map(function (row) { return Object.assign({}, row); });
     });
     spec.config = Object.assign({font: 'system-ui, DejaVu Sans, sans-serif'}, spec.config || {});
     return vegaEmbed(element, spec, {
@@ -81,13 +100,73 @@ const char* kRunner = R"json(
       message.textContent = 'This chart could not be drawn: ' + error;
       element.appendChild(message);
       console.error('chart ' + chart.id + ': ' + error);
+    }).then(function () {
+      left -= 1;
+      if (left === 0) done();
     });
-  });
-  Promise.all(jobs).then(function () {
+  }
+
+  function done() {
+    if (observer) observer.disconnect();
     document.body.setAttribute('data-render-ms', String(Math.round(performance.now() - t0)));
     document.body.setAttribute('data-chart-failures', String(failures));
     document.body.setAttribute('data-charts-done', String(charts.length));
+  }
+
+  // Starts the charts that match, in document order; resolves when they are drawn.
+  function start(match) {
+    var jobs = [];
+    queue = queue.filter(function (chart) {
+      if (!match(chart)) return true;
+      jobs.push(embed(chart));
+      return false;
+    });
+    return Promise.all(jobs);
+  }
+
+  // The first screen is shown at the frame after its charts are drawn; the
+  // other charts start after that frame.
+  function open() {
+    requestAnimationFrame(function () {
+      setTimeout(function () {
+        document.body.setAttribute('data-open-ms', String(Math.round(performance.now())));
+        if (charts.length === 0) done();
+        next();
+      }, 0);
+    });
+  }
+
+  // Charts for about 100 ms per task (two or three), then a yield to the page: a
+  // chart on screen first, else the next one down.
+  var channel = new MessageChannel();
+  function next() {
+    var began = performance.now();
+    (function step() {
+      if (!queue.length) return;
+      var visible = queue.filter(function (chart) { return inView[chart.id]; })[0];
+      var chart = visible || queue[0];
+      start(function (c) { return c === chart; }).then(function () {
+        if (performance.now() - began < 100) step();
+        else channel.port2.postMessage(0);
+      });
+    })();
+  }
+  channel.port1.onmessage = next;
+
+  window.addEventListener('beforeprint', function () { start(function () { return true; }); });
+
+  var observer = null;
+  var firstScreen = charts.filter(function (chart) {
+    var box = document.getElementById(chart.id).getBoundingClientRect();
+    return box.bottom > 0 && box.top < window.innerHeight;
   });
+  if ('IntersectionObserver' in window) {
+    observer = new IntersectionObserver(function (entries) {
+      entries.forEach(function (e) { inView[e.target.id] = e.isIntersecting; });
+    }, {rootMargin: '200px 0px'});
+    charts.forEach(function (chart) { observer.observe(document.getElementById(chart.id)); });
+  }
+  start(function (chart) { return firstScreen.indexOf(chart) >= 0; }).then(open);
 })();
 )json";
 
