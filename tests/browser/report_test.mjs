@@ -3,8 +3,9 @@
 // chart drawn (a non-empty SVG per chart block, as many blocks as the study's
 // CSVs call for), and the headline numbers equal to the CSV cells they quote.
 // Saves a full-page screenshot per study, and checks that the page opens
-// (navigation to the last chart drawn) within POSEBUDGET_BROWSER_OPEN_LIMIT_MS
-// (2000): see openLimitMs below for how that time is measured.
+// (navigation start to the first screen shown with its charts) within
+// POSEBUDGET_BROWSER_OPEN_LIMIT_MS (2000): see openLimitMs below for how that
+// time is measured. Prints the time to the last chart drawn as well.
 //
 //   node report_test.mjs POSEBUDGET_BINARY SOURCE_DIR OUTPUT_DIR [study ...]
 //
@@ -132,10 +133,14 @@ const context = await chromium.launchPersistentContext(userDataDir, {
          '--disable-background-networking', '--disable-component-update', '--disable-sync',
          '--disable-features=WebUIOmniboxPopup,WebUIOmniboxAimPopup'],
 });
-// Opens pageUrl in a new tab and waits for the last chart: the wall time from
-// navigation to data-charts-done, and the CPU time of the page's main thread
-// over the tab's life (Chromium's ThreadTime metric). Console errors, page
-// errors and network requests go to problems. The caller closes the tab.
+// Opens pageUrl in a new tab and waits for the last chart. Returns openMs, the
+// page's own data-open-ms: from navigation start to the first screen shown
+// with its charts (the page draws the others after it, one at a time; read
+// in the page because Playwright's polling of the page waits behind those
+// charts); allMs, the wall time from navigation to data-charts-done; and
+// cpuMs, the CPU time of the page's main thread over the tab's life
+// (Chromium's ThreadTime metric). Console errors, page errors and network
+// requests go to problems. The caller closes the tab.
 async function openPage(pageUrl, problems) {
   const page = await context.newPage();
   page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
@@ -146,11 +151,13 @@ async function openPage(pageUrl, problems) {
   const t0 = Date.now();
   await page.goto(pageUrl, { waitUntil: 'load' });
   await page.waitForSelector('body[data-charts-done]', { timeout: 120000 });
-  const openMs = Date.now() - t0;
+  const allMs = Date.now() - t0;
+  await page.waitForSelector('body[data-open-ms]', { timeout: 120000 });
+  const openMs = Number(await page.evaluate(() => document.body.dataset.openMs));
   const { metrics } = await cdp.send('Performance.getMetrics');
   const cpuMs = Math.round(1000 * metrics.find((m) => m.name === 'ThreadTime').value);
   await cdp.detach();
-  return { page, openMs, cpuMs };
+  return { page, openMs, allMs, cpuMs };
 }
 
 const failures = [];
@@ -178,7 +185,7 @@ try {
         source: h.dataset.source, match: JSON.parse(h.dataset.match), column: h.dataset.column,
         value: h.dataset.value, decimals: Number(h.dataset.decimals),
         shown: h.querySelector('.value') ? h.querySelector('.value').textContent : null }));
-      return { charts, headlines, renderMs: Number(document.body.dataset.renderMs),
+      return { charts, headlines,
                exportMenus: document.querySelectorAll('.vega-embed details').length };
     });
     const expected = expectedCharts(study, dir);
@@ -215,6 +222,27 @@ try {
                               fullPage: true, clip: { x: 0, y: top, width: 1200, height: 1500 } });
     }
     await page.close();
+    // Printing draws every chart not drawn yet before the print's layout,
+    // i.e. before the page's next task: a new tab, printed while the page is
+    // still drawing its charts.
+    {
+      const printed = await context.newPage();
+      await printed.goto(pageUrl, { waitUntil: 'load' });
+      const drawn = await printed.evaluate(() => new Promise((resolve) => {
+        const before = document.querySelectorAll('.chart[data-rendered]').length;
+        const channel = new MessageChannel();
+        channel.port1.onmessage = () => resolve({
+          before, after: document.querySelectorAll('.chart[data-rendered="true"]').length,
+          charts: document.querySelectorAll('.chart').length });
+        window.dispatchEvent(new Event('beforeprint'));
+        channel.port2.postMessage(0);
+      }));
+      if (drawn.after !== drawn.charts) {
+        problems.push(`printing drew ${drawn.after} of ${drawn.charts} charts ` +
+                      `(${drawn.before} drawn before)`);
+      }
+      await printed.close();
+    }
     while (loads.length < openLoads) {
       const load = await openPage(pageUrl, problems);
       await load.page.close();
@@ -224,9 +252,11 @@ try {
     if (best.openMs > openLimitMs) {
       problems.push(`page open ${best.openMs} ms (best of ${openLoads} loads), limit ${openLimitMs} ms`);
     }
+    const all = loads.reduce((a, b) => (b.allMs < a.allMs ? b : a));
     summary.push(`${study}: ${result.charts.length} charts, ${result.headlines.length} headlines, ` +
-                 `page open ${best.openMs} ms (best of ${loads.map((l) => l.openMs).join(', ')} ms; ` +
-                 `main-thread CPU ${best.cpuMs} ms; first load's charts rendered in ${result.renderMs} ms)`);
+                 `page open ${best.openMs} ms (best of ${loads.map((l) => l.openMs).join(', ')} ms), ` +
+                 `all charts drawn ${all.allMs} ms (best of ${loads.map((l) => l.allMs).join(', ')} ms; ` +
+                 `main-thread CPU ${all.cpuMs} ms)`);
     if (problems.length) failures.push(...problems.map((p) => `${study}: ${p}`));
   }
 } finally {
