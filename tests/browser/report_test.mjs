@@ -53,9 +53,9 @@ const studies = only.length ? only : ['baseline', 'budget', 'layouts', 'sweep'];
 // that waited least, i.e. closest to the page's own cost; a page that is
 // really too slow is slow in every load. Later loads are not helped by a
 // cache: each tab is a new renderer that compiles the page's scripts again
-// (Chromium's V8CompileDuration is the same in every load). The main-thread
-// CPU time of the best load is printed beside it, for comparing runs on a
-// busy machine.
+// (Chromium's V8CompileDuration is the same in every load). The time to the
+// last chart drawn is printed too (best of the same loads, not asserted), with
+// that load's main-thread CPU time, for comparing runs on a busy machine.
 const openLimitMs = Number(process.env.POSEBUDGET_BROWSER_OPEN_LIMIT_MS || 2000);
 const openLoads = 3;
 
