@@ -125,10 +125,11 @@ const context = await chromium.launchPersistentContext(userDataDir, {
   viewport: { width: 1200, height: 900 },
   // No network here: without these Chromium keeps trying to reach its services.
   // Chromium 15x also loads its address bar's suggestion popups (two WebUI
-  // pages, chrome://omnibox-popup.top-chrome/) for every new tab, in a renderer
-  // of their own: about 0.9 s of CPU that competed with each report page for the
-  // machine's cores and is no part of the page. Chromium merges repeated
-  // --disable-features switches, so Playwright's own list still applies.
+  // pages, chrome://omnibox-popup.top-chrome/, once per browser) in a renderer
+  // of their own just as the first report page loads: about 0.9 s of CPU that
+  // competed with that page for the machine's cores and is no part of it.
+  // Chromium merges repeated --disable-features switches, so Playwright's own
+  // list still applies.
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
          '--disable-background-networking', '--disable-component-update', '--disable-sync',
          '--disable-features=WebUIOmniboxPopup,WebUIOmniboxAimPopup'],
