@@ -2,7 +2,10 @@
 // checks what a reader would see: no console error, no network request, every
 // chart drawn (a non-empty SVG per chart block, as many blocks as the study's
 // CSVs call for), and the headline numbers equal to the CSV cells they quote.
-// Saves a full-page screenshot per study and reports the page-open time.
+// Saves a full-page screenshot per study, and checks that the page opens
+// (navigation start to the first screen shown with its charts) within
+// POSEBUDGET_BROWSER_OPEN_LIMIT_MS (2000): see openLimitMs below for how that
+// time is measured. Prints the time to the last chart drawn as well.
 //
 //   node report_test.mjs POSEBUDGET_BINARY SOURCE_DIR OUTPUT_DIR [study ...]
 //
@@ -42,6 +45,19 @@ try {
 // build runs this test too.
 const samples = process.env.POSEBUDGET_BROWSER_SAMPLES || '100';
 const studies = only.length ? only : ['baseline', 'budget', 'layouts', 'sweep'];
+
+// The page-open limit. The time is the best of `openLoads` loads of the same
+// page, each in a new tab: the test runs on a shared 2-core machine (CI, or
+// the other jobs of a ctest -j run), where one load can wait hundreds of ms
+// for a core, which says nothing about the page. The best load is the one
+// that waited least, i.e. closest to the page's own cost; a page that is
+// really too slow is slow in every load. Later loads are not helped by a
+// cache: each tab is a new renderer that compiles the page's scripts again
+// (Chromium's V8CompileDuration is the same in every load). The time to the
+// last chart drawn is printed too (best of the same loads, not asserted), with
+// that load's main-thread CPU time, for comparing runs on a busy machine.
+const openLimitMs = Number(process.env.POSEBUDGET_BROWSER_OPEN_LIMIT_MS || 2000);
+const openLoads = 3;
 
 function parseCsv(text) {
   // The reports' CSV: RFC 4180 quoting, one header row.
@@ -108,9 +124,43 @@ const context = await chromium.launchPersistentContext(userDataDir, {
   headless: true,
   viewport: { width: 1200, height: 900 },
   // No network here: without these Chromium keeps trying to reach its services.
+  // Chromium 15x also loads its address bar's suggestion popups (two WebUI
+  // pages, chrome://omnibox-popup.top-chrome/, once per browser) in a renderer
+  // of their own just as the first report page loads: about 0.9 s of CPU that
+  // competed with that page for the machine's cores and is no part of it.
+  // Chromium merges repeated --disable-features switches, so Playwright's own
+  // list still applies.
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+         '--disable-background-networking', '--disable-component-update', '--disable-sync',
+         '--disable-features=WebUIOmniboxPopup,WebUIOmniboxAimPopup'],
 });
+// Opens pageUrl in a new tab and waits for the last chart. Returns openMs, the
+// page's own data-open-ms: from navigation start to the first screen shown
+// with its charts (the page draws the others after it, one at a time; read
+// in the page because Playwright's polling of the page waits behind those
+// charts); allMs, the wall time from navigation to data-charts-done; and
+// cpuMs, the CPU time of the page's main thread over the tab's life
+// (Chromium's ThreadTime metric). Console errors, page errors and network
+// requests go to problems. The caller closes the tab.
+async function openPage(pageUrl, problems) {
+  const page = await context.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
+  page.on('pageerror', (e) => problems.push('page error: ' + e.message));
+  page.on('request', (r) => { if (r.url() !== pageUrl) problems.push('network request: ' + r.url()); });
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Performance.enable');
+  const t0 = Date.now();
+  await page.goto(pageUrl, { waitUntil: 'load' });
+  await page.waitForSelector('body[data-charts-done]', { timeout: 120000 });
+  const allMs = Date.now() - t0;
+  await page.waitForSelector('body[data-open-ms]', { timeout: 120000 });
+  const openMs = Number(await page.evaluate(() => document.body.dataset.openMs));
+  const { metrics } = await cdp.send('Performance.getMetrics');
+  const cpuMs = Math.round(1000 * metrics.find((m) => m.name === 'ThreadTime').value);
+  await cdp.detach();
+  return { page, openMs, allMs, cpuMs };
+}
+
 const failures = [];
 const summary = [];
 try {
@@ -120,15 +170,10 @@ try {
     execFileSync(binary, ['run', studyFile, '--samples', samples, '--quiet', '--out', dir],
                  { stdio: ['ignore', 'ignore', 'inherit'] });
     const problems = [];
-    const page = await context.newPage();
     const pageUrl = pathToFileURL(path.join(dir, 'report.html')).href;
-    page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
-    page.on('pageerror', (e) => problems.push('page error: ' + e.message));
-    page.on('request', (r) => { if (r.url() !== pageUrl) problems.push('network request: ' + r.url()); });
-    const t0 = Date.now();
-    await page.goto(pageUrl, { waitUntil: 'load' });
-    await page.waitForSelector('body[data-charts-done]', { timeout: 120000 });
-    const openMs = Date.now() - t0;
+    // The first load is checked; every load counts for errors and the time.
+    const loads = [await openPage(pageUrl, problems)];
+    const { page } = loads[0];
     const result = await page.evaluate(() => {
       const charts = [...document.querySelectorAll('.chart-block .chart')].map((c) => {
         const svg = c.querySelector('svg');
@@ -141,7 +186,7 @@ try {
         source: h.dataset.source, match: JSON.parse(h.dataset.match), column: h.dataset.column,
         value: h.dataset.value, decimals: Number(h.dataset.decimals),
         shown: h.querySelector('.value') ? h.querySelector('.value').textContent : null }));
-      return { charts, headlines, renderMs: Number(document.body.dataset.renderMs),
+      return { charts, headlines,
                exportMenus: document.querySelectorAll('.vega-embed details').length };
     });
     const expected = expectedCharts(study, dir);
@@ -178,8 +223,41 @@ try {
                               fullPage: true, clip: { x: 0, y: top, width: 1200, height: 1500 } });
     }
     await page.close();
+    // Printing draws every chart not drawn yet before the print's layout,
+    // i.e. before the page's next task: a new tab, printed while the page is
+    // still drawing its charts.
+    {
+      const printed = await context.newPage();
+      await printed.goto(pageUrl, { waitUntil: 'load' });
+      const drawn = await printed.evaluate(() => new Promise((resolve) => {
+        const before = document.querySelectorAll('.chart[data-rendered]').length;
+        const channel = new MessageChannel();
+        channel.port1.onmessage = () => resolve({
+          before, after: document.querySelectorAll('.chart[data-rendered="true"]').length,
+          charts: document.querySelectorAll('.chart').length });
+        window.dispatchEvent(new Event('beforeprint'));
+        channel.port2.postMessage(0);
+      }));
+      if (drawn.after !== drawn.charts) {
+        problems.push(`printing drew ${drawn.after} of ${drawn.charts} charts ` +
+                      `(${drawn.before} drawn before)`);
+      }
+      await printed.close();
+    }
+    while (loads.length < openLoads) {
+      const load = await openPage(pageUrl, problems);
+      await load.page.close();
+      loads.push(load);
+    }
+    const best = loads.reduce((a, b) => (b.openMs < a.openMs ? b : a));
+    if (best.openMs > openLimitMs) {
+      problems.push(`page open ${best.openMs} ms (best of ${openLoads} loads), limit ${openLimitMs} ms`);
+    }
+    const all = loads.reduce((a, b) => (b.allMs < a.allMs ? b : a));
     summary.push(`${study}: ${result.charts.length} charts, ${result.headlines.length} headlines, ` +
-                 `page open ${openMs} ms (charts rendered in ${result.renderMs} ms)`);
+                 `page open ${best.openMs} ms (best of ${loads.map((l) => l.openMs).join(', ')} ms), ` +
+                 `all charts drawn ${all.allMs} ms (best of ${loads.map((l) => l.allMs).join(', ')} ms; ` +
+                 `main-thread CPU ${all.cpuMs} ms)`);
     if (problems.length) failures.push(...problems.map((p) => `${study}: ${p}`));
   }
 } finally {
