@@ -286,9 +286,21 @@ StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
       csv.Text(what).Number(target.conformance_pct);
       optional_cell(a.largest_meeting);
       optional_cell(a.first_failing);
+      // A conformance to the digits of its u, but never so that it reads
+      // equal to the target it met or failed (FormatAgainst); its u to two
+      // digits (every digit with statistics.full_precision).
+      const bool full = study.uncertainty.full_precision;
       for (const auto* c : {&a.conformance_meeting, &a.conformance_failing}) {
-        optional_cell(*c ? std::optional<double>((*c)->value) : std::nullopt);
-        optional_cell(*c ? (*c)->u : std::nullopt);
+        if (!*c) {
+          csv.Empty().Empty();
+        } else if (!(*c)->u || *(*c)->u <= 0 || full) {
+          csv.Number((*c)->value);
+          optional_cell((*c)->u);
+        } else {
+          const int decimals = TwoSignificantDecimals(*(*c)->u);
+          csv.Text(FormatAgainst((*c)->value, target.conformance_pct, decimals));
+          csv.Text(FormatFixed(*(*c)->u, decimals));
+        }
       }
       std::vector<std::string> flags;
       if (a.crossing) {
@@ -304,7 +316,11 @@ StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
           allocated.flag = "no_conformance_uncertainty";
         }
         WriteEstimate(csv, allocated, a.grid_step, study.uncertainty, "allocated_value", &flags);
-        optional_cell(a.crossing->u);
+        if (a.crossing->u && *a.crossing->u > 0 && !full) {
+          csv.Text(FormatFixed(*a.crossing->u, TwoSignificantDecimals(*a.crossing->u)));
+        } else {
+          optional_cell(a.crossing->u);
+        }
         results->allocated.push_back({allocated, two ? "at " + FormatNumber(a.second) : ""});
       } else {
         csv.Empty().Empty().Empty().Empty().Empty();
