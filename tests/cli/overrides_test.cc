@@ -20,23 +20,12 @@ using testing::WriteWholeFile;
 const std::string kSource = POSEBUDGET_SOURCE_DIR;
 const std::string kBaseline = kSource + "/studies/baseline.yaml";
 
-// The shipped studies/<name>.yaml with its pieces by absolute path; a
-// layouts study without its leave-one-out and move runs (they do not read
-// the overrides differently, and they are 80 of its 86 runs).
-std::string StudyText(const std::string& name) {
-  std::string text = ReadWholeFile(kSource + "/studies/" + name + ".yaml");
-  text = std::regex_replace(text, std::regex(R"(\.\./configs/)"), kSource + "/configs/");
-  text = std::regex_replace(text, std::regex(R"(leave_one_out: true)"), "leave_one_out: false");
-  text = std::regex_replace(text, std::regex(R"(move_step_mm: \d+)"), "move_step_mm: 0");
-  return text;
-}
-
 class OverridesTest : public ::testing::Test {
  protected:
-  // StudyText(name) in the temporary folder, with study.samples and
+  // testing::ShippedStudyText(name) in the temporary folder, with study.samples and
   // study.seed set in the file when given.
   fs::path StudyWithValues(const std::string& name, int samples, const std::string& seed) {
-    std::string text = StudyText(name);
+    std::string text = testing::ShippedStudyText(name);
     if (samples > 0) {
       text = std::regex_replace(text, std::regex(R"((\s)samples: \d+)"),
                                 "$1samples: " + std::to_string(samples));
@@ -140,8 +129,7 @@ TEST_F(OverridesTest, TheWholeSeedRangeIsAccepted) {
 TEST_F(OverridesTest, StudyNamesThatAreNotFolderNamesAreRejected) {
   for (const std::string& name : std::vector<std::string>{"'..'", "'.'", "a/b", "'.hidden'",
                                                           "'a\\\\b'", std::string(256, 'n')}) {
-    std::string text = ReadWholeFile(kBaseline);
-    text = std::regex_replace(text, std::regex(R"(\.\./configs/)"), kSource + "/configs/");
+    std::string text = testing::ShippedStudyText("baseline");
     text = std::regex_replace(text, std::regex(R"(name: baseline)"), "name: " + name);
     WriteWholeFile(directory_ / "study.yaml", text);
     const auto result =

@@ -24,17 +24,11 @@ using testing::ReadWholeFile;
 using testing::RunPosebudget;
 using testing::WriteWholeFile;
 
-const std::string kSource = POSEBUDGET_SOURCE_DIR;
-
-// The shipped studies/<name>.yaml with its pieces by absolute path, at
-// `samples`, with `precision` (YAML text of study.precision, empty: none)
-// in its study section; a layouts study without its leave-one-out and move
-// runs, a budget with three groups (fewer runs: the mechanism is the same).
+// testing::ShippedStudyText(name) at `samples`, with `precision` (YAML text
+// of study.precision, empty: none) in its study section; a budget with
+// three groups (fewer runs: the mechanism is the same).
 std::string StudyText(const std::string& name, int samples, const std::string& precision) {
-  std::string text = ReadWholeFile(kSource + "/studies/" + name + ".yaml");
-  text = std::regex_replace(text, std::regex(R"(\.\./configs/)"), kSource + "/configs/");
-  text = std::regex_replace(text, std::regex(R"(leave_one_out: true)"), "leave_one_out: false");
-  text = std::regex_replace(text, std::regex(R"(move_step_mm: \d+)"), "move_step_mm: 0");
+  std::string text = testing::ShippedStudyText(name);
   text = std::regex_replace(text, std::regex(R"(\n  samples: \d+)"),
                             "\n  samples: " + std::to_string(samples) + precision);
   if (name == "budget") {

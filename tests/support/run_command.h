@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -59,6 +60,18 @@ inline void WriteWholeFile(const std::filesystem::path& path, const std::string&
 
 // `arguments` is appended to the binary's path as shell words; callers quote
 // as needed. Runs in `directory` if given.
+// The shipped studies/<name>.yaml with its pieces by absolute path (so it
+// runs from any folder); a layouts study without its leave-one-out and move
+// runs (80 of its 86 runs, read like any other).
+inline std::string ShippedStudyText(const std::string& name) {
+  const std::string source = POSEBUDGET_SOURCE_DIR;
+  std::string text = ReadWholeFile(source + "/studies/" + name + ".yaml");
+  text = std::regex_replace(text, std::regex(R"(\.\./configs/)"), source + "/configs/");
+  text = std::regex_replace(text, std::regex(R"(leave_one_out: true)"), "leave_one_out: false");
+  text = std::regex_replace(text, std::regex(R"(move_step_mm: \d+)"), "move_step_mm: 0");
+  return text;
+}
+
 inline CommandResult RunPosebudget(const std::string& arguments,
                                    const std::string& directory = "") {
   static int counter = 0;
