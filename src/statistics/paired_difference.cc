@@ -105,83 +105,13 @@ QuantileDifference PairedQuantileDifference(const std::vector<double>& x,
                                             const std::vector<double>& y, double p, int resamples,
                                             double confidence, std::uint64_t seed,
                                             int cluster_size) {
-  Check(x.size() == y.size(), "x.size() == y.size()");
-  Check(!x.empty(), "at least one pair");
-  Check(cluster_size >= 1 && x.size() % static_cast<std::size_t>(cluster_size) == 0,
-        "size a multiple of cluster_size >= 1");
-  Check(p >= 0.0 && p <= 1.0, "0 <= p <= 1");
-  Check(resamples >= 1, "resamples >= 1");
-  Check(confidence > 0.0 && confidence < 1.0, "0 < confidence < 1");
-  const auto infinite = [](double v) { return std::isinf(v); };
-  Check(std::none_of(x.begin(), x.end(), infinite) && std::none_of(y.begin(), y.end(), infinite),
-        "no infinite value");
-  const auto finite = [](double v) { return std::isfinite(v); };
-  Check(std::any_of(x.begin(), x.end(), finite) && std::any_of(y.begin(), y.end(), finite),
-        "each variant has a finite value");
-
-  const std::size_t n = x.size();
-  const std::size_t size = static_cast<std::size_t>(cluster_size);
-  const std::size_t clusters = n / size;
-  QuantileDifference out;
-  out.resamples = resamples;
-  out.confidence = confidence;
-  std::vector<double> xs(x), ys(y);
-  out.quantile_x = EmpiricalQuantile(xs, p);
-  out.quantile_y = EmpiricalQuantile(ys, p);
-  out.estimate = out.quantile_y - out.quantile_x;
-
-  std::vector<double> paired(resamples), unpaired(resamples);
-  // Replicates in parallel: each draws from its own stream (seed, r), so the
-  // result does not depend on the thread count.
-#pragma omp parallel for schedule(dynamic, 4) firstprivate(xs, ys)
-  for (int r = 0; r < resamples; ++r) {
-    RandomStream stream(seed, kPairedBootstrapStreamId, static_cast<std::uint64_t>(r));
-    // Paired: one cluster index per draw for both variants.
-    xs.resize(n);
-    ys.resize(n);
-    for (std::size_t draw = 0; draw < clusters; ++draw) {
-      const std::size_t j = DrawIndex(stream, clusters);
-      for (std::size_t k = 0; k < size; ++k) {
-        xs[draw * size + k] = x[j * size + k];
-        ys[draw * size + k] = y[j * size + k];
-      }
-    }
-    paired[r] = EmpiricalQuantile(ys, p) - EmpiricalQuantile(xs, p);
-    // Unpaired: independent indices, as if the variants were separate runs.
-    xs.resize(n);
-    ys.resize(n);
-    for (std::size_t draw = 0; draw < clusters; ++draw) {
-      const std::size_t j = DrawIndex(stream, clusters);
-      for (std::size_t k = 0; k < size; ++k) xs[draw * size + k] = x[j * size + k];
-    }
-    for (std::size_t draw = 0; draw < clusters; ++draw) {
-      const std::size_t j = DrawIndex(stream, clusters);
-      for (std::size_t k = 0; k < size; ++k) ys[draw * size + k] = y[j * size + k];
-    }
-    unpaired[r] = EmpiricalQuantile(ys, p) - EmpiricalQuantile(xs, p);
-  }
-  // A replicate that drew only missing values has no quantile.
-  for (std::vector<double>* replicates : {&paired, &unpaired}) {
-    replicates->erase(std::remove_if(replicates->begin(), replicates->end(),
-                                     [](double v) { return std::isnan(v); }),
-                      replicates->end());
-    if (replicates->empty()) replicates->push_back(out.estimate);
-    std::sort(replicates->begin(), replicates->end());
-  }
-  const double lo = 0.5 * (1.0 - confidence), hi = 0.5 * (1.0 + confidence);
-  out.ci_lo = PercentileOfSorted(paired, lo);
-  out.ci_hi = PercentileOfSorted(paired, hi);
-  out.standard_error = ReplicateSd(paired);
-  out.unpaired_ci_lo = PercentileOfSorted(unpaired, lo);
-  out.unpaired_ci_hi = PercentileOfSorted(unpaired, hi);
-  return out;
+  return PairedQuantileDifferences(x, y, {p}, resamples, confidence, seed, cluster_size,
+                                   /*with_unpaired=*/true)[0];
 }
 
-std::vector<QuantileDifference> PairedQuantileDifferences(const std::vector<double>& x,
-                                                          const std::vector<double>& y,
-                                                          const std::vector<double>& ps,
-                                                          int resamples, double confidence,
-                                                          std::uint64_t seed, int cluster_size) {
+std::vector<QuantileDifference> PairedQuantileDifferences(
+    const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& ps,
+    int resamples, double confidence, std::uint64_t seed, int cluster_size, bool with_unpaired) {
   Check(x.size() == y.size(), "x.size() == y.size()");
   Check(!x.empty(), "at least one pair");
   Check(cluster_size >= 1 && x.size() % static_cast<std::size_t>(cluster_size) == 0,
@@ -211,12 +141,15 @@ std::vector<QuantileDifference> PairedQuantileDifferences(const std::vector<doub
       out[q].estimate = out[q].quantile_y - out[q].quantile_x;
     }
   }
-  // replicates[q * resamples + r]
-  std::vector<double> replicates(count * static_cast<std::size_t>(resamples));
+  // replicates[q * resamples + r], paired and (with_unpaired) unpaired.
+  const std::size_t stride = static_cast<std::size_t>(resamples);
+  std::vector<double> paired(count * stride), unpaired(with_unpaired ? count * stride : 0);
   std::vector<double> xs, ys;
 #pragma omp parallel for schedule(dynamic, 4) firstprivate(xs, ys)
   for (int r = 0; r < resamples; ++r) {
+    const std::size_t at = static_cast<std::size_t>(r);
     RandomStream stream(seed, kPairedBootstrapStreamId, static_cast<std::uint64_t>(r));
+    // Paired: one cluster index per draw for both variants.
     xs.resize(n);
     ys.resize(n);
     for (std::size_t draw = 0; draw < clusters; ++draw) {
@@ -229,23 +162,43 @@ std::vector<QuantileDifference> PairedQuantileDifferences(const std::vector<doub
     // Each quantile of the same replicate: nth_element leaves the array
     // partitioned, which only speeds up the next one.
     for (std::size_t q = 0; q < count; ++q) {
-      replicates[q * static_cast<std::size_t>(resamples) + static_cast<std::size_t>(r)] =
-          EmpiricalQuantile(ys, ps[q]) - EmpiricalQuantile(xs, ps[q]);
+      paired[q * stride + at] = EmpiricalQuantile(ys, ps[q]) - EmpiricalQuantile(xs, ps[q]);
+    }
+    if (!with_unpaired) continue;
+    // Unpaired: independent indices, as if the variants were separate runs
+    // (drawn after the paired ones, from the same stream).
+    for (std::size_t draw = 0; draw < clusters; ++draw) {
+      const std::size_t j = DrawIndex(stream, clusters);
+      for (std::size_t k = 0; k < size; ++k) xs[draw * size + k] = x[j * size + k];
+    }
+    for (std::size_t draw = 0; draw < clusters; ++draw) {
+      const std::size_t j = DrawIndex(stream, clusters);
+      for (std::size_t k = 0; k < size; ++k) ys[draw * size + k] = y[j * size + k];
+    }
+    for (std::size_t q = 0; q < count; ++q) {
+      unpaired[q * stride + at] = EmpiricalQuantile(ys, ps[q]) - EmpiricalQuantile(xs, ps[q]);
     }
   }
   const double lo = 0.5 * (1.0 - confidence), hi = 0.5 * (1.0 + confidence);
+  // The replicates of quantile q, sorted; one that drew only missing values
+  // has no quantile and is left out.
+  const auto sorted = [&](const std::vector<double>& all, std::size_t q) {
+    std::vector<double> v(all.begin() + static_cast<std::ptrdiff_t>(q * stride),
+                          all.begin() + static_cast<std::ptrdiff_t>((q + 1) * stride));
+    v.erase(std::remove_if(v.begin(), v.end(), [](double e) { return std::isnan(e); }), v.end());
+    if (v.empty()) v.push_back(out[q].estimate);
+    std::sort(v.begin(), v.end());
+    return v;
+  };
   for (std::size_t q = 0; q < count; ++q) {
-    std::vector<double> paired(
-        replicates.begin() + static_cast<std::ptrdiff_t>(q * resamples),
-        replicates.begin() + static_cast<std::ptrdiff_t>((q + 1) * resamples));
-    paired.erase(
-        std::remove_if(paired.begin(), paired.end(), [](double v) { return std::isnan(v); }),
-        paired.end());
-    if (paired.empty()) paired.push_back(out[q].estimate);
-    std::sort(paired.begin(), paired.end());
-    out[q].ci_lo = PercentileOfSorted(paired, lo);
-    out[q].ci_hi = PercentileOfSorted(paired, hi);
-    out[q].standard_error = ReplicateSd(paired);
+    const std::vector<double> p = sorted(paired, q);
+    out[q].ci_lo = PercentileOfSorted(p, lo);
+    out[q].ci_hi = PercentileOfSorted(p, hi);
+    out[q].standard_error = ReplicateSd(p);
+    if (!with_unpaired) continue;
+    const std::vector<double> u = sorted(unpaired, q);
+    out[q].unpaired_ci_lo = PercentileOfSorted(u, lo);
+    out[q].unpaired_ci_hi = PercentileOfSorted(u, hi);
   }
   return out;
 }

@@ -110,11 +110,13 @@ QuantileDifference PairedQuantileDifference(const std::vector<double>& x,
 // The paired intervals of several quantile differences at once, from one set
 // of bootstrap replicates (drawn as PairedQuantileDifference draws its
 // paired ones): about a quarter of the work of one call per p. The unpaired
-// intervals are not computed (left 0). Same preconditions, for every p.
+// intervals are computed only `with_unpaired` (else left 0); they draw after
+// the paired ones, from the same stream. Same preconditions, for every p.
 std::vector<QuantileDifference> PairedQuantileDifferences(const std::vector<double>& x,
                                                           const std::vector<double>& y,
                                                           const std::vector<double>& ps,
                                                           int resamples, double confidence,
-                                                          std::uint64_t seed, int cluster_size = 1);
+                                                          std::uint64_t seed, int cluster_size = 1,
+                                                          bool with_unpaired = false);
 
 }  // namespace posebudget

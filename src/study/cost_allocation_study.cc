@@ -100,14 +100,6 @@ CostModel ReadCostModel(const ConfigReader& c) {
   return model;
 }
 
-std::string ColumnName(const std::string& path) {
-  std::string name = path;
-  std::replace(name.begin(), name.end(), '.', '_');
-  std::replace(name.begin(), name.end(), '[', '_');
-  name.erase(std::remove(name.begin(), name.end(), ']'), name.end());
-  return name;
-}
-
 // The study with every parameter written (rounded where integer), read
 // again as a plain Monte Carlo study on `seed` and `samples`.
 Study AllocationPoint(const Study& study, const std::vector<double>& values, std::uint64_t seed,
@@ -653,7 +645,8 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
   {
     CsvWriter csv(writer.Open("cost_allocation_search.csv"));
     std::vector<std::string> header = {"run", "role", "seed", "samples"};
-    for (const AllocationParameter& p : settings.parameters) header.push_back(ColumnName(p.path));
+    for (const AllocationParameter& p : settings.parameters)
+      header.push_back(PathColumnName(p.path));
     for (const char* c :
          {"parameter_cost", "mean_iterations", "cycle_cost", "total_cost", "holes_conformance_pct",
           "conformance_ci_lo", "conformance_ci_hi", "required_ci_lo", "meets_target",

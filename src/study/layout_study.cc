@@ -309,11 +309,9 @@ StudyAnalysis AnalyseLayoutStudy(const Study& study, StudyProgress& progress) {
     std::vector<TargetFigure> figures;
     for (std::size_t l = 1; l < results->runs.size(); ++l) {
       const LayoutDifference& d = results->differences[l][m];
-      const Estimate e =
-          t.statistic == "p95_difference"
-              ? EstimateFromInterval(d.p95.estimate, d.p95.ci_lo, d.p95.ci_hi, settings.confidence)
-              : EstimateFromInterval(d.mean.paired.estimate, d.mean.paired.ci_lo,
-                                     d.mean.paired.ci_hi, settings.confidence);
+      // As layouts.csv reports it: u is the difference's standard error.
+      const Estimate e = t.statistic == "p95_difference" ? DifferenceEstimate(d.p95)
+                                                         : DifferenceEstimate(d.mean.paired);
       figures.push_back({e, "layout " + settings.layouts[l].name});
     }
     return WidestInterval(figures);

@@ -110,6 +110,14 @@ StudyTree PlainStudyTree(const StudyTree& source, StudyType type) {
   return tree;
 }
 
+std::string PathColumnName(const std::string& path) {
+  std::string name = path;
+  std::replace(name.begin(), name.end(), '.', '_');
+  std::replace(name.begin(), name.end(), '[', '_');
+  name.erase(std::remove(name.begin(), name.end(), ']'), name.end());
+  return name;
+}
+
 std::string ReportFolderNameProblem(const std::string& name) {
   if (name.empty()) return "must not be empty";
   if (name == "." || name == "..") return "must not be '.' or '..'";

@@ -199,6 +199,9 @@ Study LoadStudy(const std::string& path, const StudyOverrides& overrides = {});
 // Sets the number at `path` ("a.b[2].c") in the tree; throws InputError
 // naming the path if it does not lead to an existing scalar.
 void SetTreeNumber(ConfigNode* tree, const std::string& path, double value);
+// A report column named after a study path: "errors.reference_holes.position_mm.max"
+// -> "errors_reference_holes_position_mm_max", "a[2].b" -> "a_2_b".
+std::string PathColumnName(const std::string& path);
 
 // Merges `overrides` (a map of top-level study keys) onto the tree with the
 // rules of piece overrides: a piece given as a file path, or as a map with

@@ -54,14 +54,6 @@ RunStatistics RunPoint(const Study& study, const std::vector<double>& values,
   return RunStudyVariant(point, point.samples, {}, progress).statistics;
 }
 
-std::string ColumnName(const std::string& path) {
-  std::string name = path;
-  std::replace(name.begin(), name.end(), '.', '_');
-  std::replace(name.begin(), name.end(), '[', '_');
-  name.erase(std::remove(name.begin(), name.end(), ']'), name.end());
-  return name;
-}
-
 const Metric kSweepMetrics[] = {Metric::kPosition3d, Metric::kPositionInplane,
                                 Metric::kPositionNormal, Metric::kNormality};
 
@@ -199,7 +191,7 @@ StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
   {
     CsvWriter csv(sweep_csv);
     std::vector<std::string> header;
-    for (const SweepParameter& p : sweep.parameters) header.push_back(ColumnName(p.path));
+    for (const SweepParameter& p : sweep.parameters) header.push_back(PathColumnName(p.path));
     header.push_back("n_drilled");
     header.push_back("kind");
     for (const Metric m : kSweepMetrics) {
@@ -257,10 +249,10 @@ StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
   summary << progress.done() << " samples simulated (" << study.samples << " per point)\n";
   if (sweep.target) {
     const SweepTarget& target = *sweep.target;
-    const std::string column = ColumnName(sweep.parameters[0].path);
+    const std::string column = PathColumnName(sweep.parameters[0].path);
     CsvWriter csv(allocation_csv);
     std::vector<std::string> header;
-    if (two) header.push_back(ColumnName(sweep.parameters[1].path));
+    if (two) header.push_back(PathColumnName(sweep.parameters[1].path));
     for (const char* c : {"target", "required_conformance_pct"}) header.push_back(c);
     header.push_back("largest_meeting_" + column);
     header.push_back("first_failing_" + column);
