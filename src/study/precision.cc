@@ -46,25 +46,18 @@ std::string PrecisionTarget::Unit() const {
   return MetricUnit(*metric);
 }
 
-PrecisionSettings ReadPrecision(const ConfigReader& p, const std::string& study_type,
+PrecisionSettings ReadPrecision(const ConfigReader& p, const StudyTypeEntry& study_type,
                                 std::int64_t samples, bool rotation_limit) {
-  // The figures of several runs that each study type can follow besides
-  // the panel statistics.
-  const std::vector<std::pair<std::string, std::vector<std::string>>> kTypeStatistics = {
-      {"monte_carlo", {}},
-      {"budget", {"total_index", "first_order_index"}},
-      {"layouts", {"p95_difference", "mean_difference"}},
-      {"sweep", {"allocated_value"}}};
-  const auto type = std::find_if(kTypeStatistics.begin(), kTypeStatistics.end(),
-                                 [&](const auto& t) { return t.first == study_type; });
-  if (type == kTypeStatistics.end()) {
-    p.Fail("targets",
-           "running to a precision is implemented for monte_carlo, budget, layouts "
-           "and sweep studies; this study is " +
-               study_type);
+  if (!study_type.precision) {
+    p.Fail("targets", "running to a precision is implemented for " +
+                          StudyTypesRunningToPrecision() + " studies; this study is " +
+                          study_type.name);
   }
   std::vector<std::string> statistics = kStatistics;
-  statistics.insert(statistics.end(), type->second.begin(), type->second.end());
+  // The figures of several runs that the study type can follow besides the
+  // panel statistics.
+  statistics.insert(statistics.end(), study_type.precision_statistics.begin(),
+                    study_type.precision_statistics.end());
 
   PrecisionSettings settings;
   settings.max_samples = p.Integer("max_samples", IntegerAtLeast(1));

@@ -29,6 +29,7 @@
 #include "io/json_writer.h"
 #include "simulation/figure_uncertainty.h"
 #include "simulation/monte_carlo.h"
+#include "study/study_types.h"
 
 namespace posebudget {
 
@@ -65,7 +66,7 @@ struct PrecisionSettings {
 // tolerance | tolerance_mm | tolerance_deg}]} of a study of type
 // `study_type`; `rotation_limit`: whether spec.rotation_deg is set (else
 // rotation_angle has no conformance). Throws ConfigError.
-PrecisionSettings ReadPrecision(const ConfigReader& precision, const std::string& study_type,
+PrecisionSettings ReadPrecision(const ConfigReader& precision, const StudyTypeEntry& study_type,
                                 std::int64_t samples, bool rotation_limit);
 
 // The target's figure from a run's statistics, with its uncertainty.

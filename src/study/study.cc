@@ -8,10 +8,8 @@
 #include "io/number_format.h"
 #include "simulation/sample_simulator.h"
 #include "statistics/exact_moments.h"
-#include "study/cost_allocation_study.h"
 #include "study/piece_configs.h"
 #include "study/robot_config.h"
-#include "study/scenario_study.h"
 
 namespace posebudget {
 namespace {
@@ -26,8 +24,6 @@ ConfigNode PathNode(const std::string& text) {
   return node;
 }
 
-const std::vector<std::string> kStudyTypes = {
-    "monte_carlo", "budget", "layouts", "sweep", "layout_optimisation", "scenarios", "allocation"};
 const char* const kPieces[] = {"robot", "tracker", "end_effector", "workpiece", "cell", "errors"};
 
 // A piece is a path (relative to the file naming it), a map with `file` and
@@ -133,7 +129,6 @@ std::string ReportFolderNameProblem(const std::string& name) {
   return "";
 }
 
-const char* StudyTypeName(StudyType type) { return kStudyTypes[static_cast<int>(type)].c_str(); }
 
 StudyTree LoadStudyTree(const std::string& path) {
   StudyTree source;
@@ -215,7 +210,9 @@ const std::vector<Metric> kDefaultBudgetMetrics = {Metric::kPosition3d, Metric::
                                                    Metric::kPositionNormal, Metric::kNormality};
 const std::vector<Metric> kDefaultLayoutMetrics = {Metric::kPositionInplane, Metric::kNormality};
 
-void ReadBudget(const ConfigReader& b, BudgetSettings* budget) {
+}  // namespace
+
+void ReadBudgetSettings(const ConfigReader& b, BudgetSettings* budget) {
   budget->metrics = ReadMetrics(b, "metrics", kDefaultBudgetMetrics);
   budget->bootstrap_resamples =
       static_cast<int>(b.Integer("bootstrap_resamples", 500, InRange(0, 100000)));
@@ -268,7 +265,8 @@ void ReadBudget(const ConfigReader& b, BudgetSettings* budget) {
   if (b.resolved()) b.resolved()->Set("groups", resolved_groups);
 }
 
-void ReadLayouts(const ConfigReader& l, const WorkpieceDesign& workpiece, LayoutSettings* layouts) {
+void ReadLayoutSettings(const ConfigReader& l, const WorkpieceDesign& workpiece,
+                        LayoutSettings* layouts) {
   layouts->metrics = ReadMetrics(l, "metrics", kDefaultLayoutMetrics);
   layouts->leave_one_out = l.Boolean("leave_one_out", true);
   layouts->move_step_mm = l.Number("move_step_mm", 5.0, InRange(0, 100));
@@ -297,7 +295,7 @@ void ReadLayouts(const ConfigReader& l, const WorkpieceDesign& workpiece, Layout
   if (layouts->layouts.empty()) l.Fail("variants", "at least one layout is needed");
 }
 
-void ReadSweep(const ConfigReader& s, const ConfigNode& tree, SweepSettings* sweep) {
+void ReadSweepSettings(const ConfigReader& s, const ConfigNode& tree, SweepSettings* sweep) {
   s.ForEachMap("parameters", [&](const ConfigReader& p, int) {
     SweepParameter parameter;
     parameter.path = p.String("path");
@@ -369,6 +367,8 @@ void CheckSweepValues(const StudyTree& source, const SweepSettings& sweep) {
   }
 }
 
+namespace {
+
 // The targets that depend on the study type's own section: a budget index
 // or a layout difference of a metric the study computes, an allocation of
 // a sweep that allocates.
@@ -415,13 +415,12 @@ Study ReadStudy(const StudyTree& source) {
   top.ReadMap("study", [&](const ConfigReader& s) {
     study.name = s.String("name");
     study.description = s.String("description", "");
-    const std::string type = s.Choice("type", kStudyTypes, "monte_carlo");
-    for (std::size_t i = 0; i < kStudyTypes.size(); ++i)
-      if (kStudyTypes[i] == type) study.type = static_cast<StudyType>(i);
+    const StudyTypeEntry& type = *FindStudyType(s.Choice("type", StudyTypeNames(), "monte_carlo"));
+    study.type = type.type;
     study.samples = s.Integer("samples", 10000, IntegerAtLeast(1));
-    if (study.type == StudyType::kBudget && study.samples < 2) {
-      // The Sobol estimators take variances over the base samples.
-      s.Fail("samples", "a budget study needs at least 2 samples");
+    if (study.samples < type.min_samples) {
+      s.Fail("samples", std::string("a ") + type.name + " study needs at least " +
+                            std::to_string(type.min_samples) + " samples");
     }
     const ConfigNode* spec = top.Node("spec");
     s.ReadOptionalMap("precision", [&](const ConfigReader& p) {
@@ -523,38 +522,23 @@ Study ReadStudy(const StudyTree& source) {
     }
   });
   // The section of the study's type (and only that one).
-  const char* const type_sections[] = {"budget",    "layouts",   "sweep", "layout_optimisation",
-                                       "scenarios", "allocation"};
-  for (int t = 0; t < 6; ++t) {
-    const bool wanted = static_cast<int>(study.type) == t + 1;
-    if (!wanted) {
-      if (top.Node(type_sections[t])) {
-        top.Fail(type_sections[t], std::string("this section belongs to a study of type ") +
-                                       type_sections[t] + "; this study is " +
-                                       StudyTypeName(study.type));
+  const StudyTypeEntry& type = StudyTypeOf(study.type);
+  for (const StudyTypeEntry* other : StudyTypeEntries()) {
+    if (!other->section) continue;
+    const std::string key = other->section;
+    if (other != &type) {
+      if (top.Node(key)) {
+        top.Fail(key, "this section belongs to a study of type " + key + "; this study is " +
+                          type.name);
       }
       continue;
     }
-    const std::string key = type_sections[t];
     if (!top.Node(key)) top.Fail(key, "a " + key + " study needs a '" + key + "' section");
-    top.ReadMap(key, [&](const ConfigReader& r) {
-      if (study.type == StudyType::kBudget) ReadBudget(r, &study.budget);
-      if (study.type == StudyType::kLayouts) {
-        ReadLayouts(r, study.cell.workpiece, &study.layouts);
-      }
-      if (study.type == StudyType::kSweep) ReadSweep(r, source.tree, &study.sweep);
-      if (study.type == StudyType::kLayoutOptimisation) {
-        ReadLayoutOptimisation(r, study, &study.layout_optimisation);
-      }
-      if (study.type == StudyType::kScenarios) ReadScenarioSettings(r, study, &study.scenarios);
-      if (study.type == StudyType::kAllocation) {
-        ReadAllocationSettings(r, study, &study.allocation);
-      }
-    });
+    top.ReadMap(key, [&](const ConfigReader& r) { type.read_settings(r, &study); });
   }
   top.Finish();
   study.resolved.Set("files", source.files);
-  if (study.type == StudyType::kSweep) CheckSweepValues(source, study.sweep);
+  if (type.check) type.check(study);
   CheckPrecisionTargets(study);
 
   const std::string problem = study.errors.Validate();

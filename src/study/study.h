@@ -14,19 +14,10 @@
 #include "simulation/run_statistics.h"
 #include "study/layout_optimisation_settings.h"
 #include "study/precision.h"
+#include "study/study_types.h"
 
 namespace posebudget {
 
-enum class StudyType {
-  kMonteCarlo,
-  kBudget,
-  kLayouts,
-  kSweep,
-  kLayoutOptimisation,
-  kScenarios,
-  kAllocation
-};
-const char* StudyTypeName(StudyType type);
 
 // The study file with its pieces loaded and merged in (each piece key holds
 // the piece's map, overrides applied, marks pointing at the right files).
@@ -181,6 +172,15 @@ StudyTree PlainStudyTree(const StudyTree& source, StudyType type);
 // Why `name` cannot name a report folder ("" when it can): empty, '.' or
 // '..', a leading '.', path separators, control characters, over 255 bytes.
 std::string ReportFolderNameProblem(const std::string& name);
+
+// The readers of the sections of the budget, layouts and sweep types (see
+// study/study_types.h). Throw ConfigError.
+void ReadBudgetSettings(const ConfigReader& section, BudgetSettings* budget);
+void ReadLayoutSettings(const ConfigReader& section, const WorkpieceDesign& workpiece,
+                        LayoutSettings* layouts);
+void ReadSweepSettings(const ConfigReader& section, const ConfigNode& tree, SweepSettings* sweep);
+// Every swept value gives a valid study (read as a plain study with it).
+void CheckSweepValues(const StudyTree& source, const SweepSettings& sweep);
 
 // A list of metric names at `key` (`fallback` when absent).
 std::vector<Metric> ReadMetrics(const ConfigReader& reader, const std::string& key,

@@ -1,0 +1,101 @@
+#include "study/study_types.h"
+
+#include <stdexcept>
+
+#include "study/budget_study.h"
+#include "study/cost_allocation_study.h"
+#include "study/layout_optimisation_study.h"
+#include "study/layout_study.h"
+#include "study/monte_carlo_study.h"
+#include "study/scenario_study.h"
+#include "study/study.h"
+#include "study/study_analysis.h"
+#include "study/sweep_study.h"
+
+namespace posebudget {
+namespace {
+
+// A study made of several runs, run once or in rounds to a precision.
+template <StudyAnalysis (*Analyse)(const Study&, StudyProgress&)>
+StudyOutcome RunAnalysed(const Study& study, const StudyRunOptions& options) {
+  return RunInRounds(study, options, Analyse);
+}
+
+void ReadBudget(const ConfigReader& r, Study* study) { ReadBudgetSettings(r, &study->budget); }
+void ReadLayouts(const ConfigReader& r, Study* study) {
+  ReadLayoutSettings(r, study->cell.workpiece, &study->layouts);
+}
+void ReadSweep(const ConfigReader& r, Study* study) {
+  ReadSweepSettings(r, study->source.tree, &study->sweep);
+}
+void CheckSweep(const Study& study) { CheckSweepValues(study.source, study.sweep); }
+void ReadLayoutOptimisationSection(const ConfigReader& r, Study* study) {
+  ReadLayoutOptimisation(r, *study, &study->layout_optimisation);
+}
+void ReadScenarios(const ConfigReader& r, Study* study) {
+  ReadScenarioSettings(r, *study, &study->scenarios);
+}
+void ReadAllocation(const ConfigReader& r, Study* study) {
+  ReadAllocationSettings(r, *study, &study->allocation);
+}
+
+// New study types add one row here.
+const StudyTypeEntry kStudyTypes[] = {
+    {StudyType::kMonteCarlo, "monte_carlo", nullptr, nullptr, nullptr, 1, true, {},
+     MonteCarloSamples, RunMonteCarloStudy},
+    // The Sobol estimators take variances over the base samples: two at least.
+    {StudyType::kBudget, "budget", "budget", ReadBudget, nullptr, 2, true,
+     {"total_index", "first_order_index"}, BudgetSamples, RunAnalysed<AnalyseBudgetStudy>},
+    {StudyType::kLayouts, "layouts", "layouts", ReadLayouts, nullptr, 1, true,
+     {"p95_difference", "mean_difference"}, LayoutSamples, RunAnalysed<AnalyseLayoutStudy>},
+    {StudyType::kSweep, "sweep", "sweep", ReadSweep, CheckSweep, 1, true, {"allocated_value"},
+     SweepSamples, RunAnalysed<AnalyseSweepStudy>},
+    {StudyType::kLayoutOptimisation, "layout_optimisation", "layout_optimisation",
+     ReadLayoutOptimisationSection, nullptr, 1, false, {}, LayoutOptimisationSamples,
+     RunLayoutOptimisationStudy},
+    {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, nullptr, 1, false, {},
+     ScenarioSamples, RunScenarioStudy},
+    {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, nullptr, 1, false, {},
+     AllocationSamples, RunAllocationStudy},
+};
+
+}  // namespace
+
+const StudyTypeEntry& StudyTypeOf(StudyType type) {
+  for (const StudyTypeEntry& entry : kStudyTypes)
+    if (entry.type == type) return entry;
+  throw std::logic_error("a study type without its row in study_types.cc");
+}
+
+const StudyTypeEntry* FindStudyType(const std::string& name) {
+  for (const StudyTypeEntry& entry : kStudyTypes)
+    if (name == entry.name) return &entry;
+  return nullptr;
+}
+
+std::vector<const StudyTypeEntry*> StudyTypeEntries() {
+  std::vector<const StudyTypeEntry*> entries;
+  for (const StudyTypeEntry& entry : kStudyTypes) entries.push_back(&entry);
+  return entries;
+}
+
+std::string StudyTypesRunningToPrecision() {
+  std::vector<std::string> names;
+  for (const StudyTypeEntry& entry : kStudyTypes)
+    if (entry.precision) names.push_back(entry.name);
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    text += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  }
+  return text;
+}
+
+std::vector<std::string> StudyTypeNames() {
+  std::vector<std::string> names;
+  for (const StudyTypeEntry& entry : kStudyTypes) names.push_back(entry.name);
+  return names;
+}
+
+const char* StudyTypeName(StudyType type) { return StudyTypeOf(type).name; }
+
+}  // namespace posebudget

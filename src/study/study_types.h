@@ -1,0 +1,66 @@
+// The study types: one table, and the one place a type is listed. Each row
+// names the type as the study file does (`study.type`), its own section of
+// the study file, the reader of that section, the precision targets it can
+// follow beyond the panel statistics, how many samples it simulates and how
+// it runs. A new study type is one file (its analysis) and one row here
+// (study_types.cc); see docs/developing.md.
+//
+// This header sits below the study types it lists: it forward-declares
+// what the rows point to, so that configuration code (ReadStudy) can look a
+// type up without depending on the runner.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace posebudget {
+
+enum class StudyType {
+  kMonteCarlo,
+  kBudget,
+  kLayouts,
+  kSweep,
+  kLayoutOptimisation,
+  kScenarios,
+  kAllocation
+};
+
+class ConfigReader;
+struct Study;
+struct StudyRunOptions;
+struct StudyOutcome;
+
+struct StudyTypeEntry {
+  StudyType type;
+  const char* name;     // the value of study.type
+  const char* section;  // the type's own section of the study file; nullptr: none
+  // Reads the type's section into `study` (everything before it is read).
+  // Throws ConfigError naming the key.
+  void (*read_settings)(const ConfigReader& section, Study* study);
+  // Checks what needs the whole study read (sweep points); nullptr: none.
+  void (*check)(const Study& study);
+  std::int64_t min_samples;  // of study.samples
+  // study.precision: whether the type runs to a precision, and the figures
+  // it can follow besides the panel statistics (see study/precision.h).
+  bool precision;
+  std::vector<std::string> precision_statistics;
+  // Samples the study simulates in all (for progress and limits).
+  std::int64_t (*samples)(const Study& study);
+  // Runs the study and writes its reports.
+  StudyOutcome (*run)(const Study& study, const StudyRunOptions& options);
+};
+
+// The row of `type`.
+const StudyTypeEntry& StudyTypeOf(StudyType type);
+// The row named `name` (nullptr: none).
+const StudyTypeEntry* FindStudyType(const std::string& name);
+// Every row, in the table's order.
+std::vector<const StudyTypeEntry*> StudyTypeEntries();
+// Every type's name, in the table's order (for "expected one of").
+std::vector<std::string> StudyTypeNames();
+const char* StudyTypeName(StudyType type);
+// "monte_carlo, budget, layouts and sweep": the types that run to a precision.
+std::string StudyTypesRunningToPrecision();
+
+}  // namespace posebudget
