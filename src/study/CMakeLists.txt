@@ -1,4 +1,24 @@
-target_sources(posebudget_core PRIVATE robot_config.cc piece_configs.cc study.cc reports.cc
-  study_runner.cc study_types.cc monte_carlo_study.cc study_analysis.cc variant_runs.cc budget_study.cc layout_study.cc sweep_study.cc precision.cc
-  capability_report.cc histogram_report.cc layout_runs.cc layout_optimisation_settings.cc
-  layout_optimisation_study.cc scenario_study.cc cost_allocation_study.cc)
+# src/study in four wings, included one way: the runner (study_runner, study_types.cc)
+# -> types/ -> run/ -> reports/ -> config/.
+target_sources(posebudget_core PRIVATE
+  study_runner.cc
+  study_types.cc
+  config/layout_optimisation_settings.cc
+  config/piece_configs.cc
+  config/precision_settings.cc
+  config/robot_config.cc
+  config/study.cc
+  reports/capability_report.cc
+  reports/histogram_report.cc
+  reports/reports.cc
+  run/layout_runs.cc
+  run/precision.cc
+  run/study_analysis.cc
+  run/variant_runs.cc
+  types/allocation.cc
+  types/budget.cc
+  types/layout_optimisation.cc
+  types/layouts.cc
+  types/monte_carlo.cc
+  types/scenarios.cc
+  types/sweep.cc)

@@ -1,11 +1,9 @@
 #include "study/study_runner.h"
 
-#include "study/reports.h"
-#include "study/variant_runs.h"
+#include "study/reports/reports.h"
+#include "study/run/variant_runs.h"
 
 namespace posebudget {
-
-std::int64_t TotalSamples(const Study& study) { return StudyTypeOf(study.type).samples(study); }
 
 StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options) {
   // Before any sample: a report folder that cannot be written (or is not

@@ -2,39 +2,13 @@
 // CLI calls.
 #pragma once
 
-#include <atomic>
-#include <functional>
-#include <string>
-#include <vector>
+#include <cstdint>
 
-#include "study/study.h"
+#include "study/config/study.h"
+#include "study/run/run_options.h"
 
 namespace posebudget {
 
-struct StudyRunOptions {
-  std::string output_directory;  // empty: reports/<study name>/
-  int threads = 0;               // 0: all
-  bool write_html = true;        // report.html beside the CSVs (run --no-html: false)
-  const std::atomic<bool>* interrupt = nullptr;
-  // Progress of the whole study in samples simulated (studies made of
-  // several runs count all of them): (done, total).
-  std::function<void(std::int64_t, std::int64_t)> progress;
-};
-
-struct StudyOutcome {
-  bool interrupted = false;
-  std::int64_t samples_done = 0;  // simulated samples, all runs together
-  std::int64_t samples_total = 0;
-  std::string directory;
-  std::vector<std::string> reports;   // file names written
-  std::vector<std::string> warnings;  // for stderr: e.g. values beyond the statistics' range
-  std::string summary;                // a few lines for the terminal
-};
-
 StudyOutcome RunStudy(const Study& study, const StudyRunOptions& options);
-
-// How many samples the study simulates in all (a budget or sweep runs
-// several variants).
-std::int64_t TotalSamples(const Study& study);
 
 }  // namespace posebudget

@@ -1,16 +1,16 @@
-#include "study/study_types.h"
+#include "study/config/study_types.h"
 
 #include <stdexcept>
 
-#include "study/budget_study.h"
-#include "study/cost_allocation_study.h"
-#include "study/layout_optimisation_study.h"
-#include "study/layout_study.h"
-#include "study/monte_carlo_study.h"
-#include "study/scenario_study.h"
-#include "study/study.h"
-#include "study/study_analysis.h"
-#include "study/sweep_study.h"
+#include "study/config/study.h"
+#include "study/run/study_analysis.h"
+#include "study/types/allocation.h"
+#include "study/types/budget.h"
+#include "study/types/layout_optimisation.h"
+#include "study/types/layouts.h"
+#include "study/types/monte_carlo.h"
+#include "study/types/scenarios.h"
+#include "study/types/sweep.h"
 
 namespace posebudget {
 namespace {
@@ -40,6 +40,7 @@ void ReadAllocation(const ConfigReader& r, Study* study) {
 }
 
 // New study types add one row here.
+// clang-format off
 const StudyTypeEntry kStudyTypes[] = {
     {StudyType::kMonteCarlo, "monte_carlo", nullptr, nullptr, nullptr, 1, true, {},
      MonteCarloSamples, RunMonteCarloStudy},
@@ -58,6 +59,7 @@ const StudyTypeEntry kStudyTypes[] = {
     {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, nullptr, 1, false, {},
      AllocationSamples, RunAllocationStudy},
 };
+// clang-format on
 
 }  // namespace
 

@@ -4,7 +4,7 @@
 
 #include "geometry/pose_math.h"
 #include "simulation/sample_simulator.h"
-#include "study/study.h"
+#include "study/config/study.h"
 
 namespace posebudget {
 namespace {

@@ -4,8 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include "optimisation/layout_search.h"
-#include "study/layout_runs.h"
-#include "study/study.h"
+#include "study/config/study.h"
+#include "study/run/layout_runs.h"
 
 namespace posebudget {
 namespace {

@@ -8,7 +8,7 @@
 #include <map>
 
 #include "report/csv_table.h"
-#include "study/histogram_report.h"
+#include "study/reports/histogram_report.h"
 #include "support/run_command.h"
 
 namespace posebudget {

@@ -2,8 +2,8 @@
 
 #include "geometry/pose_math.h"
 #include "io/config_tree.h"
-#include "study/piece_configs.h"
-#include "study/robot_config.h"
+#include "study/config/piece_configs.h"
+#include "study/config/robot_config.h"
 
 namespace posebudget::testing {
 namespace {

@@ -5,8 +5,8 @@
 
 #include "geometry/pose_math.h"
 #include "simulation/monte_carlo.h"
-#include "study/reports.h"
-#include "study/study.h"
+#include "study/config/study.h"
+#include "study/reports/reports.h"
 
 namespace posebudget {
 namespace {

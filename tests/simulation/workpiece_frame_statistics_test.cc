@@ -7,7 +7,7 @@
 
 #include "geometry/rigid_fit_covariance.h"
 #include "simulation/monte_carlo.h"
-#include "study/study.h"
+#include "study/config/study.h"
 
 namespace posebudget {
 namespace {

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "geometry/rigid_fit_covariance.h"
-#include "study/budget_study.h"
+#include "study/types/budget.h"
 
 namespace posebudget {
 namespace {

@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "io/csv.h"
-#include "study/cost_allocation_study.h"
+#include "study/types/allocation.h"
 #include "support/run_command.h"
 
 namespace posebudget {

@@ -8,8 +8,8 @@
 #include <filesystem>
 
 #include "io/csv.h"
-#include "study/layout_optimisation_study.h"
-#include "study/piece_configs.h"
+#include "study/config/piece_configs.h"
+#include "study/types/layout_optimisation.h"
 #include "support/run_command.h"
 
 namespace posebudget {

@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "io/csv.h"
-#include "study/layout_study.h"
+#include "study/types/layouts.h"
 #include "support/estimate_columns.h"
 #include "support/run_command.h"
 #include "support/strict_json.h"

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "io/config_tree.h"
-#include "study/piece_configs.h"
+#include "study/config/piece_configs.h"
 #include "support/run_command.h"
 
 namespace posebudget {

@@ -1,0 +1,708 @@
+#include "study/types/allocation.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <nlopt.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/number_format.h"
+#include "study/reports/reports.h"
+
+namespace posebudget {
+
+double CostModel::Cost(double t) const {
+  switch (kind) {
+    case Kind::kReciprocal:
+      return a + b / t;
+    case Kind::kExponential:
+      return a + b * std::exp(-c * t);
+    case Kind::kTable: {
+      if (t <= table.front().first) return table.front().second;
+      for (std::size_t i = 1; i < table.size(); ++i) {
+        if (t <= table[i].first) {
+          const auto& [t0, c0] = table[i - 1];
+          const auto& [t1, c1] = table[i];
+          return c0 + (c1 - c0) * (t - t0) / (t1 - t0);
+        }
+      }
+      return table.back().second;
+    }
+  }
+  return 0.0;
+}
+
+std::string CostModel::Describe() const {
+  switch (kind) {
+    case Kind::kReciprocal:
+      return FormatNumber(a) + " + " + FormatNumber(b) + "/t";
+    case Kind::kExponential:
+      return FormatNumber(a) + " + " + FormatNumber(b) + "*exp(-" + FormatNumber(c) + "*t)";
+    case Kind::kTable:
+      return "table of " + std::to_string(table.size()) + " points, piecewise linear";
+  }
+  return "";
+}
+
+namespace {
+
+CostModel ReadCostModel(const ConfigReader& c) {
+  CostModel model;
+  int forms = 0;
+  if (c.Has("reciprocal")) {
+    ++forms;
+    model.kind = CostModel::Kind::kReciprocal;
+    c.ReadMap("reciprocal", [&](const ConfigReader& m) {
+      model.a = m.Number("a", 0.0);
+      model.b = m.Number("b", AtLeast(0));
+    });
+  }
+  if (c.Has("exponential")) {
+    ++forms;
+    model.kind = CostModel::Kind::kExponential;
+    c.ReadMap("exponential", [&](const ConfigReader& m) {
+      model.a = m.Number("a", 0.0);
+      model.b = m.Number("b", AtLeast(0));
+      model.c = m.Number("c", GreaterThan(0));
+    });
+  }
+  if (c.Has("table")) {
+    ++forms;
+    model.kind = CostModel::Kind::kTable;
+    const ConfigNode& table = c.Required("table");
+    if (table.kind != ConfigNode::Kind::kSequence || table.items.size() < 2) {
+      c.Fail("table", "expected a list of at least 2 [value, cost] pairs");
+    }
+    ConfigNode recorded = ConfigNode::Sequence();
+    for (std::size_t i = 0; i < table.items.size(); ++i) {
+      ConfigNode holder = ConfigNode::Map();
+      holder.Set("row", table.items[i]);
+      const ConfigReader row(holder, c.KeyPath("table") + "[" + std::to_string(i) + "]");
+      const std::vector<double> pair = row.Numbers("row", 2);
+      if (!model.table.empty() && pair[0] <= model.table.back().first) {
+        throw ConfigError(table.items[i].mark, c.KeyPath("table"),
+                          "the values must increase from row to row");
+      }
+      model.table.emplace_back(pair[0], pair[1]);
+      ConfigNode r = ConfigNode::Sequence();
+      r.items.push_back(ConfigNode::Scalar(FormatNumber(pair[0])));
+      r.items.push_back(ConfigNode::Scalar(FormatNumber(pair[1])));
+      recorded.items.push_back(r);
+    }
+    if (c.resolved()) c.resolved()->Set("table", recorded);
+  }
+  if (forms != 1) {
+    c.Fail("",
+           "expected exactly one cost model: reciprocal {a, b}, exponential {a, b, c} or "
+           "table [[value, cost], ...]");
+  }
+  return model;
+}
+
+// The study with every parameter written (rounded where integer), read
+// again as a plain Monte Carlo study on `seed` and `samples`.
+Study AllocationPoint(const Study& study, const std::vector<double>& values, std::uint64_t seed,
+                      std::int64_t samples) {
+  return ReadVariantStudy(study, [&](StudyTree* tree) {
+    for (std::size_t p = 0; p < values.size(); ++p) {
+      SetTreeNumber(&tree->tree, study.allocation.parameters[p].path, values[p]);
+    }
+    ConfigNode* header = tree->tree.Find("study");
+    header->Set("seed", ConfigNode::Scalar(std::to_string(seed)));
+    header->Set("samples", ConfigNode::Scalar(std::to_string(samples)));
+  });
+}
+
+}  // namespace
+
+void ReadAllocationSettings(const ConfigReader& r, const Study& study,
+                            AllocationSettings* settings) {
+  r.ForEachMap("parameters", [&](const ConfigReader& p, int) {
+    AllocationParameter parameter;
+    parameter.path = p.String("path");
+    const std::vector<double> bounds = p.Numbers("bounds", 2);
+    parameter.lower = bounds[0];
+    parameter.upper = bounds[1];
+    if (!(parameter.lower < parameter.upper)) {
+      p.Fail("bounds", "expected [lower, upper] with lower < upper");
+    }
+    if (p.Has("start")) {
+      parameter.start = p.Number("start", InRange(parameter.lower, parameter.upper));
+    }
+    parameter.integer = p.Boolean("integer", false);
+    p.ReadMap("cost", [&](const ConfigReader& c) { parameter.cost = ReadCostModel(c); });
+    const CostModel& cost = parameter.cost;
+    if (cost.kind == CostModel::Kind::kReciprocal && parameter.lower <= 0) {
+      p.Fail("bounds", "a reciprocal cost a + b/t needs a lower bound > 0");
+    }
+    if (cost.kind == CostModel::Kind::kTable &&
+        (parameter.lower < cost.table.front().first || parameter.upper > cost.table.back().first)) {
+      p.Fail("bounds", "the bounds must lie within the cost table's values [" +
+                           FormatNumber(cost.table.front().first) + ", " +
+                           FormatNumber(cost.table.back().first) + "]");
+    }
+    ConfigNode copy = study.source.tree;
+    try {
+      SetTreeNumber(&copy, parameter.path, parameter.lower);
+    } catch (const InputError& e) {
+      p.Fail("path", e.what());
+    }
+    settings->parameters.push_back(parameter);
+  });
+  if (settings->parameters.empty()) r.Fail("parameters", "at least one parameter is needed");
+  settings->cost_per_iteration = r.Number("cost_per_iteration", 0.0, AtLeast(0));
+  r.ReadMap("target", [&](const ConfigReader& t) {
+    settings->conformance_pct = t.Number("conformance_pct", InRange(0, 100));
+    settings->confidence = t.Number("confidence", 0.95, InRange(0.5, 0.999));
+  });
+  const auto search = [&](const ConfigReader& s) {
+    settings->max_steps = static_cast<int>(s.Integer("max_steps", 10, InRange(0, 100)));
+    settings->initial_radius = s.Number("initial_radius", 0.25, InRange(0.01, 1));
+    settings->min_radius = s.Number("min_radius", 0.02, InRange(1e-4, 1));
+    settings->verification_samples = s.Integer("verification_samples", 0, AtLeast(0));
+  };
+  if (!r.ReadOptionalMap("search", search)) {
+    const ConfigNode empty = ConfigNode::Map();
+    search(ConfigReader(empty, r.KeyPath("search"),
+                        r.resolved() ? &r.resolved()->Set("search", ConfigNode::Map()) : nullptr));
+  }
+  // Both corners of the box must be valid studies (a bound outside what the
+  // key accepts is caught here, before any work).
+  for (const bool upper : {false, true}) {
+    std::vector<double> values;
+    for (const AllocationParameter& p : settings->parameters) {
+      values.push_back(p.integer ? std::round(upper ? p.upper : p.lower)
+                                 : (upper ? p.upper : p.lower));
+    }
+    try {
+      AllocationPoint(study, values, study.seed, study.samples);
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()) + " (allocation: every parameter at its " +
+                       (upper ? "upper" : "lower") + " bound)");
+    }
+  }
+}
+
+std::int64_t AllocationSamples(const Study& study) {
+  const AllocationSettings& a = study.allocation;
+  const std::int64_t runs = 2 * static_cast<std::int64_t>(a.parameters.size()) + 1 + a.max_steps;
+  return runs * study.samples +
+         (a.verification_samples > 0 ? a.verification_samples : study.samples);
+}
+
+namespace {
+
+// One Monte Carlo run of the search, or the final one.
+struct Evaluation {
+  std::string role;
+  std::vector<double> x;       // normalised, [0, 1] per parameter
+  std::vector<double> values;  // as written into the study
+  std::uint64_t seed = 0;
+  std::int64_t samples = 0;
+  double conformance_pct = 0.0, ci_lo = 0.0, ci_hi = 0.0, standard_error_pct = 0.0;
+  double margin_pct = 0.0;  // what ci_lo must clear beyond the target
+  std::int64_t attempts = 0, conforming = 0;
+  double mean_iterations = 0.0, mean_iterations_ci_lo = 0.0, mean_iterations_ci_hi = 0.0;
+  double parameter_cost = 0.0, cycle_cost = 0.0, total_cost = 0.0;
+  bool meets_target = false;
+  std::string decision;
+  double radius = 0.0;
+  std::string optimizer;
+  RunStatistics statistics{0, {}, {}, 0};
+};
+
+// Mean and normal interval of per-sample means (the sample is the unit of
+// independence).
+void MeanInterval(const std::vector<double>& means, double* mean, double* se) {
+  double sum = 0.0, sum_squares = 0.0;
+  std::int64_t n = 0;
+  for (const double m : means) {
+    if (std::isnan(m)) continue;
+    sum += m;
+    sum_squares += m * m;
+    ++n;
+  }
+  *mean = n > 0 ? sum / static_cast<double>(n) : 0.0;
+  const double variance =
+      n > 1 ? std::max(0.0, (sum_squares - sum * sum / static_cast<double>(n)) / (n - 1)) : 0.0;
+  *se = n > 0 ? std::sqrt(variance / static_cast<double>(n)) : 0.0;
+}
+
+std::string NloptStatus(nlopt::result result) {
+  switch (result) {
+    case nlopt::SUCCESS:
+      return "converged";
+    case nlopt::STOPVAL_REACHED:
+      return "converged (stop value)";
+    case nlopt::FTOL_REACHED:
+      return "converged (cost tolerance)";
+    case nlopt::XTOL_REACHED:
+      return "converged (step tolerance)";
+    case nlopt::MAXEVAL_REACHED:
+      return "not converged: evaluation limit reached";
+    case nlopt::MAXTIME_REACHED:
+      return "not converged: time limit reached";
+    default:
+      return "failed (NLopt code " + std::to_string(static_cast<int>(result)) + ")";
+  }
+}
+
+class AllocationSearch {
+ public:
+  AllocationSearch(const Study& study, StudyProgress& progress)
+      : study_(study), settings_(study.allocation), progress_(progress) {
+    z_ = TwoSidedNormalZ(settings_.confidence);
+    const std::int64_t fresh =
+        settings_.verification_samples > 0 ? settings_.verification_samples : study.samples;
+    fresh_factor_ = std::sqrt(static_cast<double>(study.samples) / static_cast<double>(fresh));
+  }
+
+  std::vector<double> Values(const std::vector<double>& x) const {
+    std::vector<double> values;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const AllocationParameter& p = settings_.parameters[j];
+      double v = p.lower + std::clamp(x[j], 0.0, 1.0) * (p.upper - p.lower);
+      if (p.integer) v = std::round(v);
+      values.push_back(v);
+    }
+    return values;
+  }
+
+  double ParameterCost(const std::vector<double>& values) const {
+    double cost = 0.0;
+    for (std::size_t j = 0; j < values.size(); ++j)
+      cost += settings_.parameters[j].cost.Cost(values[j]);
+    return cost;
+  }
+
+  // The surrogate's features: squared values over the squared bound.
+  std::vector<double> Features(const std::vector<double>& values) const {
+    std::vector<double> f = {1.0};
+    for (std::size_t j = 0; j < values.size(); ++j) {
+      const AllocationParameter& p = settings_.parameters[j];
+      const double scale = std::max(std::abs(p.lower), std::abs(p.upper));
+      f.push_back((values[j] / scale) * (values[j] / scale));
+    }
+    return f;
+  }
+  std::vector<double> ContinuousValues(const std::vector<double>& x) const {
+    std::vector<double> values;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const AllocationParameter& p = settings_.parameters[j];
+      values.push_back(p.lower + x[j] * (p.upper - p.lower));
+    }
+    return values;
+  }
+
+  Evaluation Evaluate(const std::string& role, const std::vector<double>& x, std::uint64_t seed,
+                      std::int64_t samples) {
+    Evaluation e;
+    e.role = role;
+    e.x = x;
+    e.values = Values(x);
+    e.seed = seed;
+    e.samples = samples;
+    const Study point = AllocationPoint(study_, e.values, seed, samples);
+    VariantResult result = RunStudyVariant(point, samples, {ConformingPct(point.spec)}, progress_);
+    const int holes = static_cast<int>(point.cell.workpiece.drill_holes.size());
+    double se = 0.0;
+    MeanInterval(SampleMeans(result.values[0], holes), &e.conformance_pct, &se);
+    e.standard_error_pct = se;
+    e.ci_lo = e.conformance_pct - z_ * se;
+    e.ci_hi = e.conformance_pct + z_ * se;
+    const HoleCounts counts = result.statistics.PanelCounts();
+    e.attempts = counts.attempts;
+    e.conforming = counts.conforming;
+    e.mean_iterations = counts.drilled > 0 ? static_cast<double>(counts.corrections) /
+                                                 static_cast<double>(counts.drilled)
+                                           : 0.0;
+    e.parameter_cost = ParameterCost(e.values);
+    e.cycle_cost = settings_.cost_per_iteration * e.mean_iterations;
+    e.total_cost = e.parameter_cost + e.cycle_cost;
+    // A search run must clear the target by the half-width the fresh run's
+    // interval will have (z SE scaled to its sample count), so that the
+    // fresh run confirms a point that truly meets the target with high
+    // probability; the fresh run itself is held to the target alone.
+    e.margin_pct = role == "verification" ? 0.0 : z_ * se * fresh_factor_;
+    e.meets_target = e.ci_lo >= settings_.conformance_pct + e.margin_pct;
+    // Only the fresh run's statistics are reported (summary.csv, ...).
+    if (role == "verification") e.statistics = std::move(result.statistics);
+    ++runs_;
+    samples_ += samples;
+    return e;
+  }
+
+  // Weighted least squares of the surrogates on the runs so far, weighted by
+  // a Gaussian kernel of twice the trust radius around the centre.
+  void Fit(const std::vector<Evaluation>& runs, const std::vector<double>& centre, double radius) {
+    const int k = static_cast<int>(centre.size()) + 1;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(k, k), ai = Eigen::MatrixXd::Zero(k, k);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(k), bi = Eigen::VectorXd::Zero(k);
+    const double width = 2.0 * radius;
+    for (const Evaluation& e : runs) {
+      double d2 = 0.0;
+      for (std::size_t j = 0; j < centre.size(); ++j)
+        d2 += (e.x[j] - centre[j]) * (e.x[j] - centre[j]);
+      const double locality = std::exp(-d2 / (2 * width * width));
+      const std::vector<double> f = Features(e.values);
+      const Eigen::Map<const Eigen::VectorXd> phi(f.data(), k);
+      // The non-conformance q maps to y = -1 / ln q, linear in the squared
+      // tolerances for a Gaussian error (see VarianceIndex); weighted by its
+      // inverse binomial variance (q kept off 0 and 1 by half a hole).
+      const double n = static_cast<double>(std::max<std::int64_t>(e.attempts, 1));
+      const double q =
+          std::clamp(static_cast<double>(e.attempts - e.conforming) / n, 0.5 / n, 1.0 - 0.5 / n);
+      const double lq = std::log(q);
+      const double dy_dq = 1.0 / (q * lq * lq);
+      const double w = locality / (dy_dq * dy_dq * q * (1 - q) / n);
+      a += w * phi * phi.transpose();
+      b += w * VarianceIndex(1.0 - q) * phi;
+      ai += locality * phi * phi.transpose();
+      bi += locality * e.mean_iterations * phi;
+    }
+    // A whisper of ridge keeps a flat direction (a parameter without
+    // effect) from making the system singular.
+    a += 1e-9 * std::max(1.0, a.trace()) * Eigen::MatrixXd::Identity(k, k);
+    ai += 1e-9 * std::max(1.0, ai.trace()) * Eigen::MatrixXd::Identity(k, k);
+    index_ = a.ldlt().solve(b);
+    iterations_ = ai.ldlt().solve(bi);
+  }
+
+  // For a 2-D Gaussian error of mean square S, a hole conforms to a radius
+  // L with probability c = 1 - exp(-L^2 / S): so y = -1 / ln(1 - c) =
+  // S / L^2, linear in S and so in the squared tolerances when the error is
+  // linear in the inputs. Elsewhere it is a smooth, monotone index of the
+  // conformance, fitted locally.
+  static double VarianceIndex(double conformance) { return -1.0 / std::log(1.0 - conformance); }
+
+  double SurrogateIndex(const std::vector<double>& x) const {
+    const std::vector<double> f = Features(ContinuousValues(x));
+    return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()))
+        .dot(index_);
+  }
+  double SurrogateCost(const std::vector<double>& x) const {
+    const std::vector<double> values = ContinuousValues(x);
+    const std::vector<double> f = Features(values);
+    const double iterations =
+        Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()))
+            .dot(iterations_);
+    return ParameterCost(values) + settings_.cost_per_iteration * std::max(0.0, iterations);
+  }
+
+  // The surrogate's cheapest point within the trust region that meets
+  // `required_pct`; `status` says how NLopt ended.
+  std::vector<double> Step(const std::vector<double>& centre, double radius, double required_pct,
+                           std::string* status) {
+    const unsigned n = static_cast<unsigned>(centre.size());
+    nlopt::opt opt(nlopt::LN_COBYLA, n);
+    std::vector<double> lo(n), hi(n);
+    for (unsigned j = 0; j < n; ++j) {
+      lo[j] = std::max(0.0, centre[j] - radius);
+      hi[j] = std::min(1.0, centre[j] + radius);
+    }
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    required_index_ = VarianceIndex(std::clamp(required_pct / 100.0, 1e-6, 1.0 - 1e-9));
+    opt.set_min_objective(
+        [](const std::vector<double>& x, std::vector<double>&, void* self) {
+          return static_cast<const AllocationSearch*>(self)->SurrogateCost(x);
+        },
+        this);
+    opt.add_inequality_constraint(
+        [](const std::vector<double>& x, std::vector<double>&, void* self) {
+          const auto* s = static_cast<const AllocationSearch*>(self);
+          return s->SurrogateIndex(x) - s->required_index_;
+        },
+        this, 1e-9);
+    opt.set_xtol_abs(1e-6);
+    opt.set_maxeval(5000);
+    opt.set_initial_step(std::max(1e-3, radius / 2));
+    std::vector<double> x(centre.begin(), centre.end());
+    for (unsigned j = 0; j < n; ++j) x[j] = std::clamp(x[j], lo[j], hi[j]);
+    double value = 0.0;
+    try {
+      *status = NloptStatus(opt.optimize(x, value));
+    } catch (const nlopt::roundoff_limited&) {
+      *status = "stopped by round-off; its best point is used";
+    } catch (const nlopt::forced_stop&) {
+      *status = "forced stop";
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("NLopt rejected the trust-region problem: ") + e.what());
+    } catch (const std::runtime_error& e) {
+      *status = std::string("NLopt failed (") + e.what() + "); the centre is kept";
+      x = centre;
+    }
+    if (SurrogateIndex(x) - required_index_ > 1e-6 * std::abs(required_index_)) {
+      *status += "; the surrogate sees no point meeting the target in the trust region";
+    }
+    return x;
+  }
+
+  int runs() const { return runs_; }
+  std::int64_t samples() const { return samples_; }
+  double z() const { return z_; }
+  double fresh_factor() const { return fresh_factor_; }
+
+ private:
+  const Study& study_;
+  const AllocationSettings& settings_;
+  StudyProgress& progress_;
+  double z_ = 1.96;
+  double fresh_factor_ = 1.0;
+  Eigen::VectorXd index_, iterations_;
+  double required_index_ = 0.0;
+  int runs_ = 0;
+  std::int64_t samples_ = 0;
+};
+
+constexpr double kCostTolerance = 1e-3;
+
+bool SamePoint(const std::vector<double>& a, const std::vector<double>& b) {
+  for (std::size_t j = 0; j < a.size(); ++j)
+    if (std::abs(a[j] - b[j]) > 1e-9) return false;
+  return true;
+}
+
+}  // namespace
+
+StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options) {
+  const AllocationSettings& settings = study.allocation;
+  StudyProgress progress(options, AllocationSamples(study));
+  AllocationSearch search(study, progress);
+  const std::size_t n = settings.parameters.size();
+  const double target = settings.conformance_pct;
+  std::vector<Evaluation> runs;
+  StudyOutcome outcome;
+
+  // The start and the axial design around it.
+  std::vector<double> centre(n, 0.5);
+  for (std::size_t j = 0; j < n; ++j) {
+    const AllocationParameter& p = settings.parameters[j];
+    if (p.start) centre[j] = (*p.start - p.lower) / (p.upper - p.lower);
+  }
+  double radius = settings.initial_radius;
+  std::vector<std::vector<double>> design = {centre};
+  for (std::size_t j = 0; j < n; ++j) {
+    for (const double sign : {-1.0, 1.0}) {
+      std::vector<double> x = centre;
+      x[j] = std::clamp(x[j] + sign * radius, 0.0, 1.0);
+      bool seen = false;
+      for (const auto& d : design) seen = seen || SamePoint(search.Values(d), search.Values(x));
+      if (seen) {
+        progress.AddToTotal(-study.samples);
+        continue;
+      }
+      design.push_back(x);
+    }
+  }
+  for (const auto& x : design) {
+    runs.push_back(search.Evaluate("design", x, study.seed, study.samples));
+    runs.back().decision = "design point";
+    runs.back().radius = radius;
+  }
+  // The best design point that meets the target, else the most conforming.
+  std::size_t best = 0;
+  bool feasible = false;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Evaluation& e = runs[i];
+    if (e.meets_target && (!feasible || e.total_cost < runs[best].total_cost)) {
+      best = i;
+      feasible = true;
+    } else if (!feasible && e.ci_lo > runs[best].ci_lo) {
+      best = i;
+    }
+  }
+  centre = runs[best].x;
+
+  std::string convergence = "stopped after max_steps trust-region steps (not converged)";
+  int steps = 0;
+  while (steps < settings.max_steps) {
+    if (radius < settings.min_radius) {
+      convergence = "converged: the trust region shrank below min_radius";
+      break;
+    }
+    ++steps;
+    search.Fit(runs, centre, radius);
+    // The surrogate aims at the target plus the interval's half-width at
+    // the centre plus the fresh-run margin, so that a verified point's lower
+    // bound lands on what it must clear.
+    const double required =
+        target + search.z() * runs[best].standard_error_pct * (1.0 + search.fresh_factor());
+    std::string status;
+    const std::vector<double> x = search.Step(centre, radius, required, &status);
+    if (SamePoint(search.Values(x), search.Values(centre))) {
+      radius *= 0.5;
+      progress.AddToTotal(-study.samples);
+      continue;
+    }
+    Evaluation e = search.Evaluate("step", x, study.seed, study.samples);
+    e.optimizer = status;
+    e.radius = radius;
+    const bool better = feasible ? e.meets_target && e.total_cost < runs[best].total_cost
+                                 : e.meets_target || e.ci_lo > runs[best].ci_lo;
+    if (better) {
+      e.decision = "accepted";
+      const bool was_feasible = feasible;
+      const double previous_cost = runs[best].total_cost;
+      double move = 0.0;
+      for (std::size_t j = 0; j < n; ++j) move = std::max(move, std::abs(x[j] - centre[j]));
+      feasible = feasible || e.meets_target;
+      runs.push_back(std::move(e));
+      best = runs.size() - 1;
+      centre = runs[best].x;
+      radius = std::min(2.0 * radius, 0.5);
+      // A feasible step that barely moves or barely saves ends the search.
+      if (was_feasible &&
+          (move < settings.min_radius ||
+           previous_cost - runs[best].total_cost < kCostTolerance * std::abs(previous_cost))) {
+        convergence =
+            "converged: the last accepted step moved less than min_radius or saved "
+            "less than 0.1 % of the cost";
+        break;
+      }
+    } else {
+      e.decision = e.meets_target ? "rejected: costs more" : "rejected: below the target";
+      runs.push_back(std::move(e));
+      radius *= 0.5;
+    }
+  }
+  if (steps == settings.max_steps && radius < settings.min_radius) {
+    convergence = "converged: the trust region shrank below min_radius";
+  }
+  progress.AddToTotal(-static_cast<std::int64_t>(settings.max_steps - steps) * study.samples);
+  const std::int64_t search_samples = search.samples();
+  const int search_runs = search.runs();
+
+  // The fresh verification: new samples (seed + 1).
+  const std::int64_t fresh_samples =
+      settings.verification_samples > 0 ? settings.verification_samples : study.samples;
+  Evaluation fresh = search.Evaluate("verification", runs[best].x, study.seed + 1, fresh_samples);
+  fresh.decision = "fresh verification of the best point";
+  std::string status;
+  if (!feasible) {
+    status =
+        "infeasible: no verified point meets the target within the bounds; the most "
+        "conforming one is reported";
+  } else if (!fresh.meets_target) {
+    status = "not confirmed: the fresh run's lower bound is below the target";
+  } else {
+    status = "verified";
+  }
+
+  ReportWriter writer(study, options.output_directory, options.write_html);
+  {
+    CsvWriter csv(writer.Open("cost_allocation.csv"));
+    csv.Header({"item", "kind", "value", "ci_lo", "ci_hi", "lower_bound", "upper_bound",
+                "cost_model", "cost", "status"});
+    for (std::size_t j = 0; j < n; ++j) {
+      const AllocationParameter& p = settings.parameters[j];
+      csv.Text(p.path).Text("parameter").Number(fresh.values[j]).Empty().Empty();
+      csv.Number(p.lower)
+          .Number(p.upper)
+          .Text(p.cost.Describe())
+          .Number(p.cost.Cost(fresh.values[j]));
+      csv.Text(status).EndRow();
+    }
+    csv.Text("mean_iterations_per_hole")
+        .Text("cycle_time")
+        .Number(fresh.mean_iterations)
+        .Empty()
+        .Empty();
+    csv.Empty().Empty().Text(FormatNumber(settings.cost_per_iteration) + " per correction");
+    csv.Number(fresh.cycle_cost).Text(status).EndRow();
+    csv.Text("total_cost").Text("total").Empty().Empty().Empty().Empty().Empty().Empty();
+    csv.Number(fresh.total_cost).Text(status).EndRow();
+    const auto conformance = [&](const std::string& item, const Evaluation& e) {
+      csv.Text(item).Text("conformance").Number(e.conformance_pct).Number(e.ci_lo).Number(e.ci_hi);
+      csv.Empty()
+          .Empty()
+          .Empty()
+          .Empty()
+          .Text(e.meets_target ? "meets the target" : "below the target")
+          .EndRow();
+    };
+    csv.Text("target_conformance_pct").Text("target").Number(target).Empty().Empty();
+    csv.Empty()
+        .Empty()
+        .Empty()
+        .Empty()
+        .Text(FormatNumber(100 * settings.confidence) + " % interval's lower end")
+        .EndRow();
+    conformance("holes_conformance_pct_search_seed_" + std::to_string(study.seed), runs[best]);
+    conformance("holes_conformance_pct_fresh_seed_" + std::to_string(study.seed + 1), fresh);
+    csv.Text("search_samples").Text("samples").Integer(search_samples).Empty().Empty();
+    csv.Empty()
+        .Empty()
+        .Empty()
+        .Empty()
+        .Text(std::to_string(search_runs) + " runs of " + std::to_string(study.samples) +
+              " samples; " + convergence)
+        .EndRow();
+    csv.Text("verification_samples").Text("samples").Integer(fresh_samples).Empty().Empty();
+    csv.Empty().Empty().Empty().Empty().Text("seed " + std::to_string(study.seed + 1)).EndRow();
+  }
+  {
+    CsvWriter csv(writer.Open("cost_allocation_search.csv"));
+    std::vector<std::string> header = {"run", "role", "seed", "samples"};
+    for (const AllocationParameter& p : settings.parameters)
+      header.push_back(PathColumnName(p.path));
+    for (const char* c :
+         {"parameter_cost", "mean_iterations", "cycle_cost", "total_cost", "holes_conformance_pct",
+          "conformance_ci_lo", "conformance_ci_hi", "required_ci_lo", "meets_target",
+          "trust_radius", "decision", "optimizer"}) {
+      header.push_back(c);
+    }
+    csv.Header(header);
+    std::vector<const Evaluation*> all;
+    for (const Evaluation& e : runs) all.push_back(&e);
+    all.push_back(&fresh);
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const Evaluation& e = *all[i];
+      csv.Integer(static_cast<std::int64_t>(i + 1)).Text(e.role);
+      csv.Integer(static_cast<std::int64_t>(e.seed)).Integer(e.samples);
+      for (const double v : e.values) csv.Number(v);
+      csv.Number(e.parameter_cost)
+          .Number(e.mean_iterations)
+          .Number(e.cycle_cost)
+          .Number(e.total_cost);
+      csv.Number(e.conformance_pct).Number(e.ci_lo).Number(e.ci_hi);
+      csv.Number(target + e.margin_pct)
+          .Text(e.meets_target ? "true" : "false")
+          .Number(e.radius)
+          .Text(e.decision)
+          .Text(e.optimizer);
+      csv.EndRow();
+    }
+  }
+  // The usual reports are those of the fresh verification run.
+  writer.WriteRunReports(fresh.statistics);
+  writer.Commit(progress.Total(), &fresh.statistics);
+  outcome.directory = writer.directory();
+  outcome.reports = writer.names();
+  outcome.samples_done = progress.done();
+  outcome.samples_total = progress.total();
+
+  std::ostringstream summary;
+  summary << "search: " << search_runs << " runs, " << search_samples << " samples (seed "
+          << study.seed << "); " << convergence << "\n";
+  summary << "allocation (" << status << "):\n";
+  for (std::size_t j = 0; j < n; ++j) {
+    summary << "  " << settings.parameters[j].path << " = " << FormatNumber(fresh.values[j])
+            << " (cost " << FormatFixed(settings.parameters[j].cost.Cost(fresh.values[j]), 3)
+            << ")\n";
+  }
+  summary << "  mean corrections per hole " << FormatFixed(fresh.mean_iterations, 3) << " (cost "
+          << FormatFixed(fresh.cycle_cost, 3) << "); total cost "
+          << FormatFixed(fresh.total_cost, 3) << "\n";
+  summary << "holes within every limit: fresh run (seed " << study.seed + 1 << ", " << fresh_samples
+          << " samples) " << FormatFixed(fresh.conformance_pct, 2) << " % ["
+          << FormatFixed(fresh.ci_lo, 2) << ", " << FormatFixed(fresh.ci_hi, 2) << "], search run "
+          << FormatFixed(runs[best].conformance_pct, 2) << " % ["
+          << FormatFixed(runs[best].ci_lo, 2) << ", " << FormatFixed(runs[best].ci_hi, 2)
+          << "]; target " << FormatNumber(target) << " % at the lower bound\n";
+  outcome.summary = summary.str();
+  return outcome;
+}
+
+}  // namespace posebudget

@@ -1,0 +1,303 @@
+#include "study/types/budget.h"
+
+#include <algorithm>
+#include <numeric>
+#include <sstream>
+
+#include "io/number_format.h"
+#include "study/reports/reports.h"
+
+namespace posebudget {
+namespace {
+
+std::vector<int> GroupOfSource(const BudgetSettings& budget) {
+  std::vector<int> group_of(kErrorSourceCount, -1);
+  for (std::size_t g = 0; g < budget.group_sources.size(); ++g) {
+    for (const ErrorSource s : budget.group_sources[g])
+      group_of[static_cast<int>(s)] = static_cast<int>(g);
+  }
+  return group_of;
+}
+
+SourceMask Masked(const SourceMask& base, const std::vector<ErrorSource>& group, bool keep_group) {
+  SourceMask mask = base;
+  for (int s = 0; s < kErrorSourceCount; ++s) {
+    const bool in_group = std::find(group.begin(), group.end(), ErrorSourceAt(s)) != group.end();
+    mask[s] = base[s] && (in_group == keep_group);
+  }
+  return mask;
+}
+
+}  // namespace
+
+SampleAddress SobolMixAddress(std::uint64_t seed, std::int64_t base_samples,
+                              const std::vector<int>& group_of_source, int mixed_group,
+                              std::int64_t j) {
+  SampleAddress address = SampleAddress::ForSample(seed, static_cast<std::uint64_t>(j));
+  for (int s = 0; s < kErrorSourceCount; ++s) {
+    // mixed_group -1 is B: every source from B.
+    if (mixed_group < 0 || group_of_source[s] == mixed_group) {
+      address.sample_of_source[s] = static_cast<std::uint64_t>(base_samples + j);
+    }
+  }
+  return address;
+}
+
+std::int64_t BudgetSamples(const Study& study) {
+  const std::int64_t k = static_cast<std::int64_t>(study.budget.group_names.size());
+  return study.samples * (3 * k + 2);
+}
+
+BudgetAnalysis AnalyseBudget(const Study& study, const InverseKinematics& ik,
+                             const std::vector<HoleValue>& outputs, StudyProgress& progress) {
+  const BudgetSettings& budget = study.budget;
+  const std::int64_t n = study.samples;
+  const int groups = static_cast<int>(budget.group_names.size());
+  const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
+  const std::vector<int> group_of = GroupOfSource(budget);
+  const Variant base = StudyVariant(study);
+
+  BudgetAnalysis analysis{{}, RunVariant(study, base, ik, n, outputs, progress), {}, {}};
+  // B and the k mixes in one run: index r = role * N + j, role 0 = B,
+  // role 1 + i = AB^i.
+  const std::uint64_t seed = study.seed;
+  VariantResult mixes =
+      RunVariant(study, base, ik, n * (groups + 1), outputs, progress, [&](std::int64_t r) {
+        return SobolMixAddress(seed, n, group_of, static_cast<int>(r / n) - 1, r % n);
+      });
+  for (int g = 0; g < groups; ++g) {
+    analysis.alone.push_back(
+        RunVariant(study,
+                   {base.cell, base.errors, Masked(base.sources, budget.group_sources[g], true),
+                    base.compensation},
+                   ik, n, {}, progress)
+            .statistics);
+    analysis.without.push_back(
+        RunVariant(study,
+                   {base.cell, base.errors, Masked(base.sources, budget.group_sources[g], false),
+                    base.compensation},
+                   ik, n, {}, progress)
+            .statistics);
+  }
+
+  const std::size_t block = static_cast<std::size_t>(n * holes);
+  for (std::size_t o = 0; o < outputs.size(); ++o) {
+    SobolDesignValues values;
+    values.base_samples = static_cast<int>(n);
+    values.groups = groups;
+    values.cells = holes;
+    values.a = analysis.all_on.values[o];
+    values.b.assign(mixes.values[o].begin(),
+                    mixes.values[o].begin() + static_cast<std::ptrdiff_t>(block));
+    values.mix.assign(mixes.values[o].begin() + static_cast<std::ptrdiff_t>(block),
+                      mixes.values[o].end());
+    analysis.sobol.push_back(
+        EstimateSobol(values, budget.bootstrap_resamples, budget.confidence, study.seed));
+  }
+  return analysis;
+}
+
+namespace {
+
+// Sum over holes of the per-hole variance of `metric`: the panel variance in
+// the Sobol sense (sum_c V_c).
+double PanelVariance(const RunStatistics& s, Metric metric) {
+  double sum = 0.0;
+  for (int h = 0; h < s.hole_count(); ++h) sum += s.Hole(h, metric).moments().Variance();
+  return sum;
+}
+
+struct BudgetRow {
+  std::string group;
+  Metric metric;
+  std::string scope;
+  double var_share_pct;
+  SobolGroupResult sobol;
+  std::optional<double> p95_alone, p95_without, p99_alone, p99_without;
+};
+
+std::optional<double> Quantile(const MetricStatistics& s, double p) {
+  if (s.count() == 0) return std::nullopt;
+  return s.Quantile(p);
+}
+
+void WriteBudgetCsv(const Study& study, const BudgetAnalysis& a, std::ostream& out) {
+  CsvWriter csv(out);
+  csv.Header({"source", "metric", "unit", "scope", "var_share_pct", "s1", "s1_ci_lo", "s1_ci_hi",
+              "st", "st_ci_lo", "st_ci_hi", "p95_alone", "p95_without", "p99_alone",
+              "p99_without"});
+  const BudgetSettings& budget = study.budget;
+  const int groups = static_cast<int>(budget.group_names.size());
+  const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
+  auto optional_number = [&](const std::optional<double>& v, double resolution) {
+    if (v) {
+      csv.NumberAtResolution(*v, resolution);
+    } else {
+      csv.Empty();
+    }
+  };
+  for (std::size_t o = 0; o < budget.metrics.size(); ++o) {
+    const Metric metric = budget.metrics[o];
+    for (int scope = -1; scope < holes; ++scope) {  // -1: the whole panel
+      std::vector<BudgetRow> rows;
+      double variance_sum = 0.0;
+      std::vector<double> variance(static_cast<std::size_t>(groups));
+      for (int g = 0; g < groups; ++g) {
+        variance[g] = scope < 0 ? PanelVariance(a.alone[g], metric)
+                                : a.alone[g].Hole(scope, metric).moments().Variance();
+        variance_sum += variance[g];
+      }
+      for (int g = 0; g < groups; ++g) {
+        BudgetRow row;
+        row.group = budget.group_names[static_cast<std::size_t>(g)];
+        row.metric = metric;
+        row.scope = scope < 0 ? "panel" : study.cell.workpiece.drill_holes[scope].id;
+        row.var_share_pct = variance_sum > 0 ? 100.0 * variance[g] / variance_sum : 0.0;
+        row.sobol = scope < 0 ? a.sobol[o].panel[g] : a.sobol[o].cell[scope][g];
+        const MetricStatistics& alone = scope < 0 ? a.alone[g].Panel(Stage::kCompensated, metric)
+                                                  : a.alone[g].Hole(scope, metric);
+        const MetricStatistics& without = scope < 0
+                                              ? a.without[g].Panel(Stage::kCompensated, metric)
+                                              : a.without[g].Hole(scope, metric);
+        row.p95_alone = Quantile(alone, 0.95);
+        row.p99_alone = Quantile(alone, 0.99);
+        row.p95_without = Quantile(without, 0.95);
+        row.p99_without = Quantile(without, 0.99);
+        rows.push_back(row);
+      }
+      std::stable_sort(rows.begin(), rows.end(), [](const BudgetRow& x, const BudgetRow& y) {
+        return x.sobol.total.estimate > y.sobol.total.estimate;
+      });
+      const MetricStatistics& reference = a.all_on.statistics.Panel(Stage::kCompensated, metric);
+      for (const BudgetRow& row : rows) {
+        csv.Text(row.group).Text(MetricName(metric)).Text(MetricUnit(metric)).Text(row.scope);
+        csv.Number(row.var_share_pct);
+        const SobolIndex* indices[2] = {&row.sobol.first_order, &row.sobol.total};
+        for (const SobolIndex* index : indices) {
+          csv.Number(index->estimate);
+          if (budget.bootstrap_resamples > 0) {
+            csv.Number(index->ci_lo).Number(index->ci_hi);
+          } else {
+            csv.Empty().Empty();
+          }
+        }
+        for (const auto* value :
+             {&row.p95_alone, &row.p95_without, &row.p99_alone, &row.p99_without}) {
+          optional_number(*value, reference.histogram().ResolutionAt(value->value_or(0.0)) / 100.0);
+        }
+        csv.EndRow();
+      }
+    }
+  }
+}
+
+std::string TopContributors(const Study& study, const BudgetAnalysis& a) {
+  std::ostringstream out;
+  const BudgetSettings& budget = study.budget;
+  out << "top contributors (total Sobol index, whole panel, "
+      << FormatFixed(100 * budget.confidence, 0) << " % interval):\n";
+  for (std::size_t o = 0; o < budget.metrics.size(); ++o) {
+    std::vector<int> order(budget.group_names.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+      return a.sobol[o].panel[x].total.estimate > a.sobol[o].panel[y].total.estimate;
+    });
+    out << "  " << MetricName(budget.metrics[o]) << ":";
+    for (std::size_t r = 0; r < std::min<std::size_t>(3, order.size()); ++r) {
+      const SobolGroupResult& g = a.sobol[o].panel[order[r]];
+      out << (r ? "; " : " ") << budget.group_names[order[r]] << " "
+          << FormatFixed(g.total.estimate, 3);
+      if (budget.bootstrap_resamples > 0) {
+        out << " [" << FormatFixed(g.total.ci_lo, 3) << ", " << FormatFixed(g.total.ci_hi, 3)
+            << "]";
+      }
+    }
+    out << "\n";
+  }
+  out << "how to read them: the total index ST is the share of the drilled error's variance "
+         "that involves the group,\n  interactions included (what perfect control of it would "
+         "remove); var_share_pct in budget.csv is\n  the variance with only this group on, as "
+         "a share of the sum (the linear, 3DCS-style stack-up).\n  They disagree because the "
+         "loop's stop rule couples the sources: rank by ST.\n";
+  // Removing a source can make the drilled hole worse: with a smaller
+  // open-loop error the loop accepts more holes at the first look and
+  // corrects less. Worth saying whenever the data show it.
+  const HoleCounts all = a.all_on.statistics.PanelCounts();
+  const double all_pct = all.attempts > 0 ? 100.0 * all.conforming / all.attempts : 0.0;
+  for (std::size_t o = 0; o < budget.metrics.size(); ++o) {
+    const Metric metric = budget.metrics[o];
+    const MetricStatistics& with = a.all_on.statistics.Panel(Stage::kCompensated, metric);
+    if (with.count() == 0) continue;
+    const double p95_with = with.Quantile(0.95);
+    for (std::size_t g = 0; g < budget.group_names.size(); ++g) {
+      const MetricStatistics& without = a.without[g].Panel(Stage::kCompensated, metric);
+      if (without.count() == 0) continue;
+      const double p95_without = without.Quantile(0.95);
+      // Worse beyond the two quantiles' resolution (one bin each) and by
+      // more than 1 %, with fewer holes within every limit as well: a
+      // finding, not sampling noise of two nearly equal runs.
+      const double resolution =
+          with.histogram().ResolutionAt(p95_with) + without.histogram().ResolutionAt(p95_without);
+      const HoleCounts counts = a.without[g].PanelCounts();
+      const double pct = counts.attempts > 0 ? 100.0 * counts.conforming / counts.attempts : 0.0;
+      if (p95_without - p95_with <= std::max(resolution, 0.01 * p95_with) || pct >= all_pct) {
+        continue;
+      }
+      out << "note: without " << budget.group_names[g] << " the panel p95 of " << MetricName(metric)
+          << " is worse, " << FormatFixed(p95_without, 4) << " against " << FormatFixed(p95_with, 4)
+          << " " << MetricUnit(metric) << " with it (holes within every limit "
+          << FormatAgainst(pct, all_pct, 2) << " % against " << FormatAgainst(all_pct, pct, 2)
+          << " %):\n  with a smaller open-loop error the loop corrects less, and the "
+             "remaining sources reach the hole\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace
+
+StudyAnalysis AnalyseBudgetStudy(const Study& study, StudyProgress& progress) {
+  const InverseKinematics ik = MakeInverseKinematics(study);
+  std::vector<HoleValue> outputs;
+  for (const Metric m : study.budget.metrics) outputs.push_back(CompensatedMetric(m));
+  const auto a =
+      std::make_shared<const BudgetAnalysis>(AnalyseBudget(study, ik, outputs, progress));
+  StudyAnalysis analysis;
+  analysis.state = a;
+  analysis.manifest_statistics = &a->all_on.statistics;
+  analysis.write = [&study, a](ReportWriter& writer) {
+    WriteBudgetCsv(study, *a, writer.Open("budget.csv"));
+    writer.WriteRunReports(a->all_on.statistics);
+  };
+  // Precision: a panel figure of the all-on run, or the widest interval of
+  // a Sobol index over the groups (and the budget's metrics).
+  const double confidence = study.budget.confidence;
+  analysis.figure = [&study, a, confidence](const PrecisionTarget& t) {
+    if (t.IsPanelFigure()) {
+      return PanelTargetFigure({{"all sources on", &a->all_on.statistics}}, t,
+                               study.uncertainty.confidence);
+    }
+    std::vector<TargetFigure> figures;
+    for (std::size_t o = 0; o < study.budget.metrics.size(); ++o) {
+      const Metric metric = study.budget.metrics[o];
+      if (t.metric && *t.metric != metric) continue;
+      for (std::size_t g = 0; g < study.budget.group_names.size(); ++g) {
+        const SobolGroupResult& r = a->sobol[o].panel[g];
+        const SobolIndex& i = t.statistic == "total_index" ? r.total : r.first_order;
+        figures.push_back({EstimateFromInterval(i.estimate, i.ci_lo, i.ci_hi, confidence),
+                           study.budget.group_names[g] + " " + MetricName(metric)});
+      }
+    }
+    return WidestInterval(figures);
+  };
+  PrecisionTarget headline;
+  headline.statistic = "total_index";
+  analysis.headline = {headline};
+  analysis.summary = std::to_string(progress.done()) + " samples simulated (" +
+                     std::to_string(study.samples) + " base samples, " +
+                     std::to_string(study.budget.group_names.size()) + " groups)\n" +
+                     TopContributors(study, *a);
+  return analysis;
+}
+
+}  // namespace posebudget

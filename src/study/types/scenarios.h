@@ -1,0 +1,28 @@
+// type: scenarios — what-if variants of one study on common random numbers.
+//
+// Each scenario is an arbitrary override of the study tree (a better
+// tracker, a calibrated robot, another delta_p, a second station, another
+// panel temperature), merged like a piece override and read again through
+// the whole validation. Every scenario runs the study's samples with its
+// seed, so sample i sees the same draws of every source that the scenarios
+// share, and each scenario's figures are compared with the first one's by
+// paired differences. A layout study is the special case in which only the
+// reference holes change.
+#pragma once
+
+#include "study/run/variant_runs.h"
+
+namespace posebudget {
+
+// Reads the `scenarios` section; each variant is validated by reading the
+// study with its override applied (errors name the scenario).
+void ReadScenarioSettings(const ConfigReader& r, const Study& study, ScenarioSettings* settings);
+
+// The study with scenario `index`'s override applied, as a plain Monte Carlo
+// study.
+Study ReadScenarioStudy(const Study& study, std::size_t index);
+
+std::int64_t ScenarioSamples(const Study& study);
+StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options);
+
+}  // namespace posebudget
