@@ -27,7 +27,7 @@ for argument in "$@"; do
 done
 
 packages=(build-essential cmake libeigen3-dev libceres-dev libnlopt-cxx-dev libyaml-cpp-dev
-          libcli11-dev librandom123-dev libgtest-dev libbenchmark-dev)
+          libcli11-dev librandom123-dev libgtest-dev libbenchmark-dev python3)
 if ((browser)); then
   packages+=(chromium)
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)

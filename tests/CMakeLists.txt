@@ -60,3 +60,22 @@ elseif(POSEBUDGET_NODE)
 else()
   message(STATUS "node not found: the browser test of report.html is not registered")
 endif()
+
+# The user documentation (tests/docs/check_links.py, scripts/examples_doc.py):
+# every relative link and image of README.md and docs/ resolves (and the
+# checker finds each kind of broken link); in Release builds, the figures of
+# docs/examples.md are those the seven example studies give at this commit
+# (label long: it runs every example study, a few minutes on 2 cores).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME docs_links
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME docs_links_selftest
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py --selftest)
+set_tests_properties(docs_links docs_links_selftest PROPERTIES LABELS docs TIMEOUT 60)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME docs_examples
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/examples_doc.py --check
+                   --binary $<TARGET_FILE:posebudget>)
+  set_tests_properties(docs_examples PROPERTIES LABELS "docs;long" TIMEOUT 3600)
+endif()
