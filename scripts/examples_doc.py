@@ -12,10 +12,11 @@ document is stamped with the commit of the posebudget that ran the studies
     scripts/examples_doc.py --runs DIR      use DIR/<study>/ instead of running
     scripts/examples_doc.py --keep DIR      run into DIR/<study>/ and keep them
 
---check exits 1 when any quoted figure differs (the commit line aside: the
-figures must still be reproduced by a later commit), and shows the
-difference; rerun without --check to refresh the document. Python 3 standard
-library only.
+It also writes the header of every CSV file the studies write into the
+columns block at the end of docs/reports.md. --check exits 1 when any quoted
+figure or header differs (the commit line aside: the figures must still be
+reproduced by a later commit), and shows the difference; rerun without
+--check to refresh the documents. Python 3 standard library only.
 """
 
 import argparse
@@ -274,6 +275,40 @@ def allocation_section(folder):
     return lines + [""]
 
 
+COLUMNS_BEGIN = "<!-- columns: written by scripts/examples_doc.py from the example runs -->"
+COLUMNS_END = "<!-- end of columns -->"
+
+
+def columns_block(runs):
+    """Every CSV file the example studies write, with its header, for reports.md."""
+    headers = {}
+    for study in STUDIES:
+        folder = os.path.join(runs, study)
+        for name in sorted(os.listdir(folder)):
+            if name.endswith(".csv") and name not in headers:
+                with open(os.path.join(folder, name), newline="", encoding="utf-8") as handle:
+                    headers[name] = (study, next(csv.reader(handle)))
+    lines = [COLUMNS_BEGIN, "",
+             "The header of every CSV file, as the example studies write it (the first study "
+             "in `studies/` that writes the file). Where columns depend on the study (a metric's "
+             "name and unit, a swept parameter's path) the example's names stand for them.", ""]
+    for name in sorted(headers):
+        study, header = headers[name]
+        lines += ["**%s** (`studies/%s.yaml`, %d columns):" % (name, study, len(header)), "",
+                  "```", ",".join(header), "```", ""]
+    return lines + [COLUMNS_END]
+
+
+def with_columns(text, runs):
+    """`text` (reports.md) with its columns block replaced by this run's."""
+    lines = text.split("\n")
+    if lines.count(COLUMNS_BEGIN) != 1 or lines.count(COLUMNS_END) != 1:
+        raise SystemExit("examples_doc: reports.md needs exactly one columns block (%s ... %s)" %
+                         (COLUMNS_BEGIN, COLUMNS_END))
+    begin, end = lines.index(COLUMNS_BEGIN), lines.index(COLUMNS_END)
+    return "\n".join(lines[:begin] + columns_block(runs) + lines[end + 1:])
+
+
 SECTIONS = [("baseline", baseline_section), ("budget", budget_section),
             ("layouts", layouts_section), ("sweep", sweep_section),
             ("layout_optimisation", layout_optimisation_section),
@@ -310,21 +345,35 @@ def without_commit(text):
     return kept
 
 
-def check(generated, path):
+def differences(shipped, generated, name):
+    """Unified diff lines of two line lists (empty when equal)."""
+    return list(difflib.unified_diff(shipped, generated, name + " (shipped)",
+                                     name + " (from these runs)", lineterm=""))
+
+
+def read(path):
     if not os.path.isfile(path):
-        print("examples_doc: %s is missing" % path)
-        return 1
+        raise SystemExit("examples_doc: %s is missing" % path)
     with open(path, encoding="utf-8") as handle:
-        shipped = handle.read()
-    old, new = without_commit(shipped), without_commit(generated)
-    if old == new:
-        table_rows = sum(1 for line in new if line.startswith("| ") and "---" not in line)
-        print("examples_doc: %s reproduced (%d lines, %d table rows)" % (path, len(new), table_rows))
-        return 0
-    sys.stdout.writelines(line + "\n" for line in difflib.unified_diff(
-        old, new, "docs/examples.md (shipped)", "from this build's runs", lineterm=""))
-    print("examples_doc: figures differ; rerun scripts/examples_doc.py to refresh the document")
-    return 1
+        return handle.read()
+
+
+def check(examples, reports, docs):
+    """0 when docs/examples.md (its commit line aside) and reports.md's columns are current."""
+    diff = differences(without_commit(read(os.path.join(docs, "examples.md"))),
+                       without_commit(examples), "docs/examples.md")
+    diff += differences(read(os.path.join(docs, "reports.md")).split("\n"), reports.split("\n"),
+                        "docs/reports.md")
+    if diff:
+        sys.stdout.writelines(line + "\n" for line in diff)
+        print("examples_doc: figures or columns differ; rerun scripts/examples_doc.py to "
+              "refresh the documents")
+        return 1
+    table_rows = sum(1 for line in examples.split("\n")
+                     if line.startswith("| ") and "---" not in line)
+    print("examples_doc: docs/examples.md reproduced (%d table rows), docs/reports.md's "
+          "columns current (%d files)" % (table_rows, reports.count("\n```\n") // 2))
+    return 0
 
 
 def main():
@@ -333,22 +382,28 @@ def main():
     parser.add_argument("--runs", help="read DIR/<study>/ instead of running the studies")
     parser.add_argument("--keep", help="run into DIR/<study>/ and keep the reports")
     parser.add_argument("--threads", type=int, default=0)
-    parser.add_argument("--output", default=os.path.join(ROOT, "docs", "examples.md"))
+    parser.add_argument("--docs", default=os.path.join(ROOT, "docs"),
+                        help="the folder of examples.md and reports.md")
     parser.add_argument("--check", action="store_true",
-                        help="compare with --output instead of writing it")
+                        help="compare with the documents instead of writing them")
     args = parser.parse_args()
+
+    def generate(runs):
+        return document(runs), with_columns(read(os.path.join(args.docs, "reports.md")), runs)
+
     if args.runs:
-        generated = document(args.runs)
+        examples, reports = generate(args.runs)
     else:
         with tempfile.TemporaryDirectory() as scratch:
             out = args.keep or scratch
             run_studies(os.path.abspath(args.binary), out, args.threads)
-            generated = document(out)
+            examples, reports = generate(out)
     if args.check:
-        return check(generated, args.output)
-    with open(args.output, "w", encoding="utf-8") as handle:
-        handle.write(generated)
-    print("examples_doc: wrote %s" % args.output)
+        return check(examples, reports, args.docs)
+    for name, text in (("examples.md", examples), ("reports.md", reports)):
+        with open(os.path.join(args.docs, name), "w", encoding="utf-8") as handle:
+            handle.write(text)
+    print("examples_doc: wrote %s/examples.md and the columns of reports.md" % args.docs)
     return 0
 
 
