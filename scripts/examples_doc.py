@@ -148,8 +148,11 @@ def budget_section(folder):
             body.append([METRIC_NAMES[metric], r["source"], interval(r, "st"), interval(r, "s1"),
                          significant(r["var_share_pct"], 3)])
     lines += table(["metric", "source", "ST [95 % CI]", "S1 [95 % CI]", "var_share_pct"], body)
-    lines += ["", "S1 ≪ ST and the sum of ST above 1: the loop's stop rule makes the chain "
-              "strongly non-additive, so rank by ST, not by the linear share.", ""]
+    sums = ["%s %.2f" % (METRIC_NAMES[m], sum(float(r["st"]) for r in budget if r["metric"] == m))
+            for m in ("position_inplane", "position_normal", "normality_angle", "position_3d")]
+    lines += ["", "The sum of ST over every source: %s. Where it is well above 1 and S1 well "
+              "below ST, the sources interact (the loop's stop rule couples them): rank by ST, "
+              "not by the linear share." % ", ".join(sums), ""]
     return lines
 
 
