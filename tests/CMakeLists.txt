@@ -65,7 +65,7 @@ endif()
 # every relative link and image of README.md and docs/ resolves (and the
 # checker finds each kind of broken link); in Release builds, the figures of
 # docs/examples.md are those the seven example studies give at this commit
-# (label long: it runs every example study, a few minutes on 2 cores).
+# (label long: it runs every example study at its own sample count, about 4 CPU minutes).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME docs_links
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
