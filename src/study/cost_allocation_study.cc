@@ -47,6 +47,11 @@ std::string CostModel::Describe() const {
 
 namespace {
 
+// The largest cost (in magnitude) a cost model may take within the bounds:
+// sums over the parameters and the cycle cost, and the table's differences,
+// stay finite and exact to the cent far beyond any real figure.
+constexpr double kMaxCost = 1e15;
+
 CostModel ReadCostModel(const ConfigReader& c) {
   CostModel model;
   int forms = 0;
@@ -84,6 +89,11 @@ CostModel ReadCostModel(const ConfigReader& c) {
         throw ConfigError(table.items[i].mark, c.KeyPath("table"),
                           "the values must increase from row to row");
       }
+      if (!(std::abs(pair[1]) <= kMaxCost)) {
+        throw ConfigError(table.items[i].mark, c.KeyPath("table"),
+                          "expected a cost within +-" + FormatNumber(kMaxCost) + ", got " +
+                              FormatNumber(pair[1]));
+      }
       model.table.emplace_back(pair[0], pair[1]);
       ConfigNode r = ConfigNode::Sequence();
       r.items.push_back(ConfigNode::Scalar(FormatNumber(pair[0])));
@@ -116,6 +126,68 @@ Study AllocationPoint(const Study& study, const std::vector<double>& values, std
 
 }  // namespace
 
+namespace {
+
+// The values a parameter takes: its bounds, rounded where it is an integer.
+std::pair<double, double> WrittenBounds(const AllocationParameter& p) {
+  if (!p.integer) return {p.lower, p.upper};
+  return {std::round(p.lower), std::round(p.upper)};
+}
+
+// The bounds against the cost model and the study: every written value has
+// a finite cost within kMaxCost, and the path is a key the run reads.
+void CheckParameter(const ConfigReader& p, const Study& study, const AllocationParameter& parameter,
+                    const std::vector<AllocationParameter>& earlier) {
+  const auto [lower, upper] = WrittenBounds(parameter);
+  const std::string rounded = parameter.integer ? " (rounded to the integers [" +
+                                                      FormatNumber(lower) + ", " +
+                                                      FormatNumber(upper) + "])"
+                                                : "";
+  if (parameter.integer && !(lower < upper)) {
+    p.Fail("bounds", "an integer parameter needs bounds that round to two different integers" +
+                         rounded);
+  }
+  const CostModel& cost = parameter.cost;
+  if (cost.kind == CostModel::Kind::kReciprocal && lower <= 0) {
+    p.Fail("bounds", "a reciprocal cost a + b/t needs a lower bound > 0" + rounded);
+  }
+  if (cost.kind == CostModel::Kind::kTable &&
+      (lower < cost.table.front().first || upper > cost.table.back().first)) {
+    p.Fail("bounds", "the bounds must lie within the cost table's values [" +
+                         FormatNumber(cost.table.front().first) + ", " +
+                         FormatNumber(cost.table.back().first) + "]" + rounded);
+  }
+  // The models are monotone between table rows: the bounds hold the extremes.
+  for (const double t : {lower, upper}) {
+    if (!(std::abs(cost.Cost(t)) <= kMaxCost)) {
+      p.Fail("cost", "the cost at " + FormatNumber(t) + " is beyond +-" + FormatNumber(kMaxCost) +
+                         rounded);
+    }
+  }
+  const std::string& path = parameter.path;
+  for (const char* section : {"study", "allocation"}) {
+    if (path == section || path.rfind(std::string(section) + ".", 0) == 0) {
+      p.Fail("path", "a path into the '" + std::string(section) +
+                         "' section has no effect on the runs (expected a path into the cell, "
+                         "errors, compensation, spec or other inputs)");
+    }
+  }
+  for (std::size_t i = 0; i < earlier.size(); ++i) {
+    if (earlier[i].path == path) {
+      p.Fail("path", "the path '" + path + "' is already allocation.parameters[" +
+                         std::to_string(i) + "]'s");
+    }
+  }
+  ConfigNode copy = study.source.tree;
+  try {
+    SetTreeNumber(&copy, path, parameter.lower);
+  } catch (const InputError& e) {
+    p.Fail("path", e.what());
+  }
+}
+
+}  // namespace
+
 void ReadAllocationSettings(const ConfigReader& r, const Study& study,
                             AllocationSettings* settings) {
   r.ForEachMap("parameters", [&](const ConfigReader& p, int) {
@@ -132,26 +204,11 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
     }
     parameter.integer = p.Boolean("integer", false);
     p.ReadMap("cost", [&](const ConfigReader& c) { parameter.cost = ReadCostModel(c); });
-    const CostModel& cost = parameter.cost;
-    if (cost.kind == CostModel::Kind::kReciprocal && parameter.lower <= 0) {
-      p.Fail("bounds", "a reciprocal cost a + b/t needs a lower bound > 0");
-    }
-    if (cost.kind == CostModel::Kind::kTable &&
-        (parameter.lower < cost.table.front().first || parameter.upper > cost.table.back().first)) {
-      p.Fail("bounds", "the bounds must lie within the cost table's values [" +
-                           FormatNumber(cost.table.front().first) + ", " +
-                           FormatNumber(cost.table.back().first) + "]");
-    }
-    ConfigNode copy = study.source.tree;
-    try {
-      SetTreeNumber(&copy, parameter.path, parameter.lower);
-    } catch (const InputError& e) {
-      p.Fail("path", e.what());
-    }
+    CheckParameter(p, study, parameter, settings->parameters);
     settings->parameters.push_back(parameter);
   });
   if (settings->parameters.empty()) r.Fail("parameters", "at least one parameter is needed");
-  settings->cost_per_iteration = r.Number("cost_per_iteration", 0.0, AtLeast(0));
+  settings->cost_per_iteration = r.Number("cost_per_iteration", 0.0, InRange(0, kMaxCost));
   r.ReadMap("target", [&](const ConfigReader& t) {
     settings->conformance_pct = t.Number("conformance_pct", InRange(0, 100));
     settings->confidence = t.Number("confidence", 0.95, InRange(0.5, 0.999));
@@ -160,6 +217,8 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
     settings->max_steps = static_cast<int>(s.Integer("max_steps", 10, InRange(0, 100)));
     settings->initial_radius = s.Number("initial_radius", 0.25, InRange(0.01, 1));
     settings->min_radius = s.Number("min_radius", 0.02, InRange(1e-4, 1));
+    settings->line_search_steps =
+        static_cast<int>(s.Integer("line_search_steps", 4, InRange(0, 20)));
     settings->verification_samples = s.Integer("verification_samples", 0, AtLeast(0));
   };
   if (!r.ReadOptionalMap("search", search)) {
@@ -172,8 +231,8 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
   for (const bool upper : {false, true}) {
     std::vector<double> values;
     for (const AllocationParameter& p : settings->parameters) {
-      values.push_back(p.integer ? std::round(upper ? p.upper : p.lower)
-                                 : (upper ? p.upper : p.lower));
+      const auto [lower_value, upper_value] = WrittenBounds(p);
+      values.push_back(upper ? upper_value : lower_value);
     }
     try {
       AllocationPoint(study, values, study.seed, study.samples);
@@ -186,7 +245,8 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
 
 std::int64_t AllocationSamples(const Study& study) {
   const AllocationSettings& a = study.allocation;
-  const std::int64_t runs = 2 * static_cast<std::int64_t>(a.parameters.size()) + 1 + a.max_steps;
+  const std::int64_t runs =
+      2 * static_cast<std::int64_t>(a.parameters.size()) + 1 + a.max_steps + a.line_search_steps;
   return runs * study.samples +
          (a.verification_samples > 0 ? a.verification_samples : study.samples);
 }
@@ -439,6 +499,54 @@ class AllocationSearch {
     return x;
   }
 
+  // The conformance (pct) a search run must show for its interval's lower
+  // end to clear the target plus the fresh run's margin: c = target + z (1 +
+  // fresh_factor) se(c), with se(c) scaled from `reference`'s by the
+  // binomial shape sqrt(c (100 - c)) (per sample, one hole each, when the
+  // reference has none). The search aims at this level rather than at the
+  // reference's own margin, which undershoots it where the conformance is
+  // lower and its standard error larger.
+  double RequiredConformance(const Evaluation& reference) const {
+    const double target = settings_.conformance_pct, c0 = reference.conformance_pct;
+    const double scale =
+        reference.standard_error_pct > 0 && c0 > 0 && c0 < 100
+            ? reference.standard_error_pct / std::sqrt(c0 * (100 - c0))
+            : 1.0 / std::sqrt(static_cast<double>(std::max<std::int64_t>(reference.samples, 1)));
+    const double k = z_ * (1.0 + fresh_factor_) * scale;
+    double lo = target, hi = 100.0;  // lo - k se(lo) <= target, hi above it
+    for (int i = 0; i < 60; ++i) {
+      const double c = 0.5 * (lo + hi);
+      (c - k * std::sqrt(c * (100 - c)) < target ? lo : hi) = c;
+    }
+    return hi;
+  }
+
+  // The allocation's u at `x` (normalised) from the conformance's standard
+  // error `u_pct`: the surrogate boundary's displacement along its normal
+  // that a conformance change of u_pct makes (integer parameters held),
+  // through the fitted local slope. Empty when the surrogate has no slope.
+  std::optional<std::vector<double>> BoundaryShift(const std::vector<double>& x,
+                                                   double u_pct) const {
+    const std::vector<double> values = ContinuousValues(x);
+    const double y = SurrogateIndex(x);
+    if (!(y > 0)) return std::nullopt;
+    // c = 1 - exp(-1/y) (pct): dc/dy = -100 exp(-1/y) / y^2.
+    const double dc_dy = -100.0 * std::exp(-1.0 / y) / (y * y);
+    std::vector<double> gradient(x.size(), 0.0);
+    double norm2 = 0.0;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const AllocationParameter& p = settings_.parameters[j];
+      if (p.integer) continue;
+      const double scale = std::max(std::abs(p.lower), std::abs(p.upper));
+      gradient[j] = dc_dy * index_[static_cast<Eigen::Index>(j) + 1] * 2.0 * values[j] *
+                    (p.upper - p.lower) / (scale * scale);
+      norm2 += gradient[j] * gradient[j];
+    }
+    if (!(norm2 > 0) || !std::isfinite(norm2)) return std::nullopt;
+    for (double& g : gradient) g *= u_pct / norm2;
+    return gradient;
+  }
+
   int runs() const { return runs_; }
   std::int64_t samples() const { return samples_; }
   double z() const { return z_; }
@@ -464,29 +572,33 @@ bool SamePoint(const std::vector<double>& a, const std::vector<double>& b) {
   return true;
 }
 
-}  // namespace
-
-StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options) {
-  const AllocationSettings& settings = study.allocation;
-  StudyProgress progress(options, AllocationSamples(study));
-  AllocationSearch search(study, progress);
-  const std::size_t n = settings.parameters.size();
-  const double target = settings.conformance_pct;
+// The search so far: every run and the best of them.
+struct SearchState {
   std::vector<Evaluation> runs;
-  StudyOutcome outcome;
+  std::size_t best = 0;
+  bool feasible = false;
+  double radius = 0.0;
+  std::string convergence;
+  const Evaluation& Best() const { return runs[best]; }
+};
 
-  // The start and the axial design around it.
+// The start and the axial design around it, then the best design point that
+// meets the target, else the most conforming one.
+void RunDesign(const Study& study, AllocationSearch& search, StudyProgress& progress,
+               SearchState* s) {
+  const AllocationSettings& settings = study.allocation;
+  const std::size_t n = settings.parameters.size();
   std::vector<double> centre(n, 0.5);
   for (std::size_t j = 0; j < n; ++j) {
     const AllocationParameter& p = settings.parameters[j];
     if (p.start) centre[j] = (*p.start - p.lower) / (p.upper - p.lower);
   }
-  double radius = settings.initial_radius;
+  s->radius = settings.initial_radius;
   std::vector<std::vector<double>> design = {centre};
   for (std::size_t j = 0; j < n; ++j) {
     for (const double sign : {-1.0, 1.0}) {
       std::vector<double> x = centre;
-      x[j] = std::clamp(x[j] + sign * radius, 0.0, 1.0);
+      x[j] = std::clamp(x[j] + sign * s->radius, 0.0, 1.0);
       bool seen = false;
       for (const auto& d : design) seen = seen || SamePoint(search.Values(d), search.Values(x));
       if (seen) {
@@ -497,184 +609,351 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
     }
   }
   for (const auto& x : design) {
-    runs.push_back(search.Evaluate("design", x, study.seed, study.samples));
-    runs.back().decision = "design point";
-    runs.back().radius = radius;
+    s->runs.push_back(search.Evaluate("design", x, study.seed, study.samples));
+    s->runs.back().decision = "design point";
+    s->runs.back().radius = s->radius;
   }
-  // The best design point that meets the target, else the most conforming.
-  std::size_t best = 0;
-  bool feasible = false;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const Evaluation& e = runs[i];
-    if (e.meets_target && (!feasible || e.total_cost < runs[best].total_cost)) {
-      best = i;
-      feasible = true;
-    } else if (!feasible && e.ci_lo > runs[best].ci_lo) {
-      best = i;
+  for (std::size_t i = 0; i < s->runs.size(); ++i) {
+    const Evaluation& e = s->runs[i];
+    if (e.meets_target && (!s->feasible || e.total_cost < s->Best().total_cost)) {
+      s->best = i;
+      s->feasible = true;
+    } else if (!s->feasible && e.ci_lo > s->Best().ci_lo) {
+      s->best = i;
     }
   }
-  centre = runs[best].x;
+}
 
-  std::string convergence = "stopped after max_steps trust-region steps (not converged)";
+// Trust-region steps on the surrogates, each verified by a run on the
+// search's samples.
+void RunTrustRegion(const Study& study, AllocationSearch& search, StudyProgress& progress,
+                    SearchState* s) {
+  const AllocationSettings& settings = study.allocation;
+  s->convergence = "stopped after max_steps trust-region steps (not converged)";
   int steps = 0;
   while (steps < settings.max_steps) {
-    if (radius < settings.min_radius) {
-      convergence = "converged: the trust region shrank below min_radius";
+    if (s->radius < settings.min_radius) {
+      s->convergence = "converged: the trust region shrank below min_radius";
       break;
     }
     ++steps;
-    search.Fit(runs, centre, radius);
-    // The surrogate aims at the target plus the interval's half-width at
-    // the centre plus the fresh-run margin, so that a verified point's lower
-    // bound lands on what it must clear.
-    const double required =
-        target + search.z() * runs[best].standard_error_pct * (1.0 + search.fresh_factor());
+    const std::vector<double> centre = s->Best().x;
+    search.Fit(s->runs, centre, s->radius);
     std::string status;
-    const std::vector<double> x = search.Step(centre, radius, required, &status);
+    const std::vector<double> x =
+        search.Step(centre, s->radius, search.RequiredConformance(s->Best()), &status);
     if (SamePoint(search.Values(x), search.Values(centre))) {
-      radius *= 0.5;
+      s->radius *= 0.5;
       progress.AddToTotal(-study.samples);
       continue;
     }
     Evaluation e = search.Evaluate("step", x, study.seed, study.samples);
     e.optimizer = status;
-    e.radius = radius;
-    const bool better = feasible ? e.meets_target && e.total_cost < runs[best].total_cost
-                                 : e.meets_target || e.ci_lo > runs[best].ci_lo;
-    if (better) {
-      e.decision = "accepted";
-      const bool was_feasible = feasible;
-      const double previous_cost = runs[best].total_cost;
-      double move = 0.0;
-      for (std::size_t j = 0; j < n; ++j) move = std::max(move, std::abs(x[j] - centre[j]));
-      feasible = feasible || e.meets_target;
-      runs.push_back(std::move(e));
-      best = runs.size() - 1;
-      centre = runs[best].x;
-      radius = std::min(2.0 * radius, 0.5);
-      // A feasible step that barely moves or barely saves ends the search.
-      if (was_feasible &&
-          (move < settings.min_radius ||
-           previous_cost - runs[best].total_cost < kCostTolerance * std::abs(previous_cost))) {
-        convergence =
-            "converged: the last accepted step moved less than min_radius or saved "
-            "less than 0.1 % of the cost";
-        break;
-      }
-    } else {
+    e.radius = s->radius;
+    const Evaluation& best = s->Best();
+    const bool better = s->feasible ? e.meets_target && e.total_cost < best.total_cost
+                                    : e.meets_target || e.ci_lo > best.ci_lo;
+    if (!better) {
       e.decision = e.meets_target ? "rejected: costs more" : "rejected: below the target";
-      runs.push_back(std::move(e));
-      radius *= 0.5;
+      s->runs.push_back(std::move(e));
+      s->radius *= 0.5;
+      continue;
+    }
+    e.decision = "accepted";
+    const bool was_feasible = s->feasible;
+    const double previous_cost = best.total_cost;
+    double move = 0.0;
+    for (std::size_t j = 0; j < x.size(); ++j) move = std::max(move, std::abs(x[j] - centre[j]));
+    s->feasible = s->feasible || e.meets_target;
+    s->runs.push_back(std::move(e));
+    s->best = s->runs.size() - 1;
+    s->radius = std::min(2.0 * s->radius, 0.5);
+    // A feasible step that barely moves or barely saves ends the search.
+    if (was_feasible &&
+        (move < settings.min_radius ||
+         previous_cost - s->Best().total_cost < kCostTolerance * std::abs(previous_cost))) {
+      s->convergence =
+          "converged: the last accepted step moved less than min_radius or saved "
+          "less than 0.1 % of the cost";
+      break;
     }
   }
-  if (steps == settings.max_steps && radius < settings.min_radius) {
-    convergence = "converged: the trust region shrank below min_radius";
+  if (steps == settings.max_steps && s->radius < settings.min_radius) {
+    s->convergence = "converged: the trust region shrank below min_radius";
   }
   progress.AddToTotal(-static_cast<std::int64_t>(settings.max_steps - steps) * study.samples);
-  const std::int64_t search_samples = search.samples();
-  const int search_runs = search.runs();
+}
+
+double MaxDistance(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  for (std::size_t j = 0; j < a.size(); ++j) d = std::max(d, std::abs(a[j] - b[j]));
+  return d;
+}
+
+// Shrinks toward the boundary: the trust region stops with the best point
+// inside the feasible set, short of the constraint by up to its last
+// radius. Bisects the segment from it to the nearest cheaper run that
+// failed the target, on the search's samples (common random numbers), so
+// the best point ends within 2^-line_search_steps of that segment's
+// crossing of the acceptance boundary.
+void RunLineSearch(const Study& study, AllocationSearch& search, StudyProgress& progress,
+                   SearchState* s) {
+  const int steps = study.allocation.line_search_steps;
+  int done = 0;
+  std::optional<std::size_t> outer;
+  if (s->feasible) {
+    double nearest = 2.0;
+    for (std::size_t i = 0; i < s->runs.size(); ++i) {
+      const Evaluation& e = s->runs[i];
+      if (e.meets_target || !(e.total_cost < s->Best().total_cost)) continue;
+      const double d = MaxDistance(e.x, s->Best().x);
+      if (d < nearest) {
+        nearest = d;
+        outer = i;
+      }
+    }
+  }
+  if (outer) {
+    std::vector<double> inside = s->Best().x, outside = s->runs[*outer].x;
+    while (done < steps) {
+      std::vector<double> mid(inside.size());
+      for (std::size_t j = 0; j < mid.size(); ++j) mid[j] = 0.5 * (inside[j] + outside[j]);
+      const std::vector<double> values = search.Values(mid);
+      if (SamePoint(values, search.Values(inside)) || SamePoint(values, search.Values(outside))) {
+        break;
+      }
+      ++done;
+      Evaluation e = search.Evaluate("line", mid, study.seed, study.samples);
+      e.radius = 0.5 * MaxDistance(inside, outside);
+      const bool better = e.meets_target && e.total_cost < s->Best().total_cost;
+      e.decision = better            ? "line search: accepted"
+                   : e.meets_target ? "line search: costs more"
+                                    : "line search: below the target";
+      (e.meets_target ? inside : outside) = mid;
+      s->runs.push_back(std::move(e));
+      if (better) s->best = s->runs.size() - 1;
+    }
+  }
+  progress.AddToTotal(-static_cast<std::int64_t>(steps - done) * study.samples);
+  s->convergence += outer ? "; then " + std::to_string(done) +
+                                " line-search bisections toward the target's boundary"
+                          : "; no cheaper run below the target to search toward";
+}
+
+// The allocation's u: how far the boundary point (and its cost) moves for
+// a conformance change of its standard error on the search's samples.
+struct AllocationU {
+  std::optional<std::vector<double>> values;  // in each parameter's unit
+  std::optional<std::vector<double>> costs;   // each parameter's cost
+  std::optional<double> total_cost;
+};
+
+AllocationU AllocationUncertainty(const Study& study, AllocationSearch& search,
+                                  const SearchState& s) {
+  const AllocationSettings& settings = study.allocation;
+  AllocationU u;
+  if (!s.feasible) return u;
+  const Evaluation& best = s.Best();
+  search.Fit(s.runs, best.x, std::max(s.radius, 0.5 * settings.initial_radius));
+  const auto shift = search.BoundaryShift(best.x, best.standard_error_pct);
+  if (!shift) return u;
+  const std::size_t n = best.x.size();
+  std::vector<double> plus(n), minus(n), values(n), costs(n);
+  constexpr double h = 1e-3;  // of the shift: the slope, central differences
+  for (std::size_t j = 0; j < n; ++j) {
+    const AllocationParameter& p = settings.parameters[j];
+    values[j] = std::abs((*shift)[j]) * (p.upper - p.lower);
+    plus[j] = best.x[j] + h * (*shift)[j];
+    minus[j] = best.x[j] - h * (*shift)[j];
+    const double vp = p.lower + plus[j] * (p.upper - p.lower);
+    const double vm = p.lower + minus[j] * (p.upper - p.lower);
+    costs[j] = std::abs(p.cost.Cost(vp) - p.cost.Cost(vm)) / (2 * h);
+  }
+  u.values = values;
+  u.costs = costs;
+  u.total_cost = std::abs(search.SurrogateCost(plus) - search.SurrogateCost(minus)) / (2 * h);
+  return u;
+}
+
+std::string SearchStatus(const SearchState& s, const Evaluation& fresh) {
+  if (!s.feasible) {
+    return "infeasible: no verified point meets the target within the bounds; the most "
+           "conforming one is reported";
+  }
+  if (!fresh.meets_target) return "not confirmed: the fresh run's lower bound is below the target";
+  return "verified";
+}
+
+void OptionalNumber(CsvWriter& csv, const std::optional<double>& value) {
+  if (value) {
+    csv.Number(*value);
+  } else {
+    csv.Empty();
+  }
+}
+
+// A value, its u and its interval (value -+ z u), empty cells without u.
+void ValueWithU(CsvWriter& csv, double value, const std::optional<double>& u, double z) {
+  csv.Number(value);
+  OptionalNumber(csv, u);
+  if (u) {
+    csv.Number(value - z * *u).Number(value + z * *u);
+  } else {
+    csv.Empty().Empty();
+  }
+}
+
+struct AllocationResult {
+  const SearchState& search;
+  const Evaluation& fresh;
+  const AllocationU& u;
+  std::string status;
+  std::int64_t search_samples = 0;
+  int search_runs = 0;
+};
+
+void WriteAllocationCsv(const Study& study, const AllocationResult& a, std::ostream& out) {
+  const AllocationSettings& settings = study.allocation;
+  const double z = TwoSidedNormalZ(settings.confidence);
+  const Evaluation& fresh = a.fresh;
+  CsvWriter csv(out);
+  csv.Header({"item", "kind", "value", "value_u", "ci_lo", "ci_hi", "lower_bound", "upper_bound",
+              "cost_model", "cost", "cost_u", "status"});
+  for (std::size_t j = 0; j < settings.parameters.size(); ++j) {
+    const AllocationParameter& p = settings.parameters[j];
+    csv.Text(p.path).Text("parameter");
+    ValueWithU(csv, fresh.values[j], a.u.values ? std::optional((*a.u.values)[j]) : std::nullopt,
+               z);
+    csv.Number(p.lower).Number(p.upper).Text(p.cost.Describe()).Number(p.cost.Cost(fresh.values[j]));
+    OptionalNumber(csv, a.u.costs ? std::optional((*a.u.costs)[j]) : std::nullopt);
+    csv.Text(a.status).EndRow();
+  }
+  csv.Text("mean_iterations_per_hole").Text("cycle_time").Number(fresh.mean_iterations);
+  csv.Empty().Empty().Empty().Empty().Empty();
+  csv.Text(FormatNumber(settings.cost_per_iteration) + " per correction");
+  csv.Number(fresh.cycle_cost).Empty().Text(a.status).EndRow();
+  csv.Text("total_cost").Text("total");
+  for (int i = 0; i < 7; ++i) csv.Empty();
+  csv.Number(fresh.total_cost);
+  OptionalNumber(csv, a.u.total_cost);
+  csv.Text(a.status).EndRow();
+  const auto blank = [&](int cells) {
+    for (int i = 0; i < cells; ++i) csv.Empty();
+  };
+  csv.Text("target_conformance_pct").Text("target").Number(settings.conformance_pct);
+  blank(8);
+  csv.Text(FormatNumber(100 * settings.confidence) + " % interval's lower end").EndRow();
+  const auto conformance = [&](const std::string& item, const Evaluation& e) {
+    csv.Text(item).Text("conformance").Number(e.conformance_pct).Number(e.standard_error_pct);
+    csv.Number(e.ci_lo).Number(e.ci_hi);
+    blank(5);
+    csv.Text(e.meets_target ? "meets the target" : "below the target").EndRow();
+  };
+  conformance("holes_conformance_pct_search_seed_" + std::to_string(study.seed), a.search.Best());
+  conformance("holes_conformance_pct_fresh_seed_" + std::to_string(study.seed + 1), fresh);
+  csv.Text("search_samples").Text("samples").Integer(a.search_samples);
+  blank(8);
+  csv.Text(std::to_string(a.search_runs) + " runs of " + std::to_string(study.samples) +
+           " samples; " + a.search.convergence)
+      .EndRow();
+  csv.Text("verification_samples").Text("samples").Integer(fresh.samples);
+  blank(8);
+  csv.Text("seed " + std::to_string(study.seed + 1)).EndRow();
+}
+
+void WriteSearchCsv(const Study& study, const SearchState& s, const Evaluation& fresh,
+                    std::ostream& out) {
+  const AllocationSettings& settings = study.allocation;
+  CsvWriter csv(out);
+  std::vector<std::string> header = {"run", "role", "seed", "samples"};
+  for (const AllocationParameter& p : settings.parameters) header.push_back(PathColumnName(p.path));
+  for (const char* c :
+       {"parameter_cost", "mean_iterations", "cycle_cost", "total_cost", "holes_conformance_pct",
+        "conformance_ci_lo", "conformance_ci_hi", "required_ci_lo", "meets_target",
+        "trust_radius", "decision", "optimizer"}) {
+    header.push_back(c);
+  }
+  csv.Header(header);
+  std::vector<const Evaluation*> all;
+  for (const Evaluation& e : s.runs) all.push_back(&e);
+  all.push_back(&fresh);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Evaluation& e = *all[i];
+    csv.Integer(static_cast<std::int64_t>(i + 1)).Text(e.role);
+    csv.Integer(static_cast<std::int64_t>(e.seed)).Integer(e.samples);
+    for (const double v : e.values) csv.Number(v);
+    csv.Number(e.parameter_cost).Number(e.mean_iterations).Number(e.cycle_cost).Number(e.total_cost);
+    csv.Number(e.conformance_pct).Number(e.ci_lo).Number(e.ci_hi);
+    csv.Number(settings.conformance_pct + e.margin_pct)
+        .Text(e.meets_target ? "true" : "false")
+        .Number(e.radius)
+        .Text(e.decision)
+        .Text(e.optimizer);
+    csv.EndRow();
+  }
+}
+
+// " (u 0.0012)" to two significant digits, or nothing.
+std::string UText(const std::optional<double>& u) {
+  if (!u || !(*u > 0)) return "";
+  return " +- " + FormatFixed(*u, TwoSignificantDecimals(*u));
+}
+
+std::string AllocationSummary(const Study& study, const AllocationResult& a) {
+  const AllocationSettings& settings = study.allocation;
+  const Evaluation& fresh = a.fresh;
+  const Evaluation& best = a.search.Best();
+  std::ostringstream summary;
+  summary << "search: " << a.search_runs << " runs, " << a.search_samples << " samples (seed "
+          << study.seed << "); " << a.search.convergence << "\n";
+  summary << "allocation (" << a.status << "; +- its u from the conformance's):\n";
+  for (std::size_t j = 0; j < settings.parameters.size(); ++j) {
+    const AllocationParameter& p = settings.parameters[j];
+    summary << "  " << p.path << " = " << FormatNumber(fresh.values[j])
+            << UText(a.u.values ? std::optional((*a.u.values)[j]) : std::nullopt) << " (cost "
+            << FormatFixed(p.cost.Cost(fresh.values[j]), 3) << ")\n";
+  }
+  summary << "  mean corrections per hole " << FormatFixed(fresh.mean_iterations, 3) << " (cost "
+          << FormatFixed(fresh.cycle_cost, 3) << "); total cost "
+          << FormatFixed(fresh.total_cost, 3) << UText(a.u.total_cost) << "\n";
+  summary << "holes within every limit: fresh run (seed " << study.seed + 1 << ", "
+          << fresh.samples << " samples) " << FormatFixed(fresh.conformance_pct, 2) << " % ["
+          << FormatFixed(fresh.ci_lo, 2) << ", " << FormatFixed(fresh.ci_hi, 2) << "], search run "
+          << FormatFixed(best.conformance_pct, 2) << " % [" << FormatFixed(best.ci_lo, 2) << ", "
+          << FormatFixed(best.ci_hi, 2) << "]; target " << FormatNumber(settings.conformance_pct)
+          << " % at the lower bound\n";
+  return summary.str();
+}
+
+}  // namespace
+
+StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options) {
+  const AllocationSettings& settings = study.allocation;
+  StudyProgress progress(options, AllocationSamples(study));
+  AllocationSearch search(study, progress);
+  SearchState state;
+  RunDesign(study, search, progress, &state);
+  RunTrustRegion(study, search, progress, &state);
+  RunLineSearch(study, search, progress, &state);
+  const AllocationU u = AllocationUncertainty(study, search, state);
 
   // The fresh verification: new samples (seed + 1).
   const std::int64_t fresh_samples =
       settings.verification_samples > 0 ? settings.verification_samples : study.samples;
-  Evaluation fresh = search.Evaluate("verification", runs[best].x, study.seed + 1, fresh_samples);
+  const std::int64_t search_samples = search.samples();
+  const int search_runs = search.runs();
+  Evaluation fresh = search.Evaluate("verification", state.Best().x, study.seed + 1, fresh_samples);
   fresh.decision = "fresh verification of the best point";
-  std::string status;
-  if (!feasible) {
-    status =
-        "infeasible: no verified point meets the target within the bounds; the most "
-        "conforming one is reported";
-  } else if (!fresh.meets_target) {
-    status = "not confirmed: the fresh run's lower bound is below the target";
-  } else {
-    status = "verified";
-  }
+  const AllocationResult result{state,           fresh,         u, SearchStatus(state, fresh),
+                                search_samples, search_runs};
 
+  // Every text is made before the set is committed: a number that cannot be
+  // printed fails the run before it replaces an earlier report set.
+  StudyOutcome outcome;
+  outcome.summary = AllocationSummary(study, result);
   ReportWriter writer(study, options.output_directory, options.write_html);
-  {
-    CsvWriter csv(writer.Open("cost_allocation.csv"));
-    csv.Header({"item", "kind", "value", "ci_lo", "ci_hi", "lower_bound", "upper_bound",
-                "cost_model", "cost", "status"});
-    for (std::size_t j = 0; j < n; ++j) {
-      const AllocationParameter& p = settings.parameters[j];
-      csv.Text(p.path).Text("parameter").Number(fresh.values[j]).Empty().Empty();
-      csv.Number(p.lower)
-          .Number(p.upper)
-          .Text(p.cost.Describe())
-          .Number(p.cost.Cost(fresh.values[j]));
-      csv.Text(status).EndRow();
-    }
-    csv.Text("mean_iterations_per_hole")
-        .Text("cycle_time")
-        .Number(fresh.mean_iterations)
-        .Empty()
-        .Empty();
-    csv.Empty().Empty().Text(FormatNumber(settings.cost_per_iteration) + " per correction");
-    csv.Number(fresh.cycle_cost).Text(status).EndRow();
-    csv.Text("total_cost").Text("total").Empty().Empty().Empty().Empty().Empty().Empty();
-    csv.Number(fresh.total_cost).Text(status).EndRow();
-    const auto conformance = [&](const std::string& item, const Evaluation& e) {
-      csv.Text(item).Text("conformance").Number(e.conformance_pct).Number(e.ci_lo).Number(e.ci_hi);
-      csv.Empty()
-          .Empty()
-          .Empty()
-          .Empty()
-          .Text(e.meets_target ? "meets the target" : "below the target")
-          .EndRow();
-    };
-    csv.Text("target_conformance_pct").Text("target").Number(target).Empty().Empty();
-    csv.Empty()
-        .Empty()
-        .Empty()
-        .Empty()
-        .Text(FormatNumber(100 * settings.confidence) + " % interval's lower end")
-        .EndRow();
-    conformance("holes_conformance_pct_search_seed_" + std::to_string(study.seed), runs[best]);
-    conformance("holes_conformance_pct_fresh_seed_" + std::to_string(study.seed + 1), fresh);
-    csv.Text("search_samples").Text("samples").Integer(search_samples).Empty().Empty();
-    csv.Empty()
-        .Empty()
-        .Empty()
-        .Empty()
-        .Text(std::to_string(search_runs) + " runs of " + std::to_string(study.samples) +
-              " samples; " + convergence)
-        .EndRow();
-    csv.Text("verification_samples").Text("samples").Integer(fresh_samples).Empty().Empty();
-    csv.Empty().Empty().Empty().Empty().Text("seed " + std::to_string(study.seed + 1)).EndRow();
-  }
-  {
-    CsvWriter csv(writer.Open("cost_allocation_search.csv"));
-    std::vector<std::string> header = {"run", "role", "seed", "samples"};
-    for (const AllocationParameter& p : settings.parameters)
-      header.push_back(PathColumnName(p.path));
-    for (const char* c :
-         {"parameter_cost", "mean_iterations", "cycle_cost", "total_cost", "holes_conformance_pct",
-          "conformance_ci_lo", "conformance_ci_hi", "required_ci_lo", "meets_target",
-          "trust_radius", "decision", "optimizer"}) {
-      header.push_back(c);
-    }
-    csv.Header(header);
-    std::vector<const Evaluation*> all;
-    for (const Evaluation& e : runs) all.push_back(&e);
-    all.push_back(&fresh);
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      const Evaluation& e = *all[i];
-      csv.Integer(static_cast<std::int64_t>(i + 1)).Text(e.role);
-      csv.Integer(static_cast<std::int64_t>(e.seed)).Integer(e.samples);
-      for (const double v : e.values) csv.Number(v);
-      csv.Number(e.parameter_cost)
-          .Number(e.mean_iterations)
-          .Number(e.cycle_cost)
-          .Number(e.total_cost);
-      csv.Number(e.conformance_pct).Number(e.ci_lo).Number(e.ci_hi);
-      csv.Number(target + e.margin_pct)
-          .Text(e.meets_target ? "true" : "false")
-          .Number(e.radius)
-          .Text(e.decision)
-          .Text(e.optimizer);
-      csv.EndRow();
-    }
-  }
+  WriteAllocationCsv(study, result, writer.Open("cost_allocation.csv"));
+  WriteSearchCsv(study, state, fresh, writer.Open("cost_allocation_search.csv"));
   // The usual reports are those of the fresh verification run.
   writer.WriteRunReports(fresh.statistics);
   writer.Commit(progress.Total(), &fresh.statistics);
@@ -682,26 +961,6 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
   outcome.reports = writer.names();
   outcome.samples_done = progress.done();
   outcome.samples_total = progress.total();
-
-  std::ostringstream summary;
-  summary << "search: " << search_runs << " runs, " << search_samples << " samples (seed "
-          << study.seed << "); " << convergence << "\n";
-  summary << "allocation (" << status << "):\n";
-  for (std::size_t j = 0; j < n; ++j) {
-    summary << "  " << settings.parameters[j].path << " = " << FormatNumber(fresh.values[j])
-            << " (cost " << FormatFixed(settings.parameters[j].cost.Cost(fresh.values[j]), 3)
-            << ")\n";
-  }
-  summary << "  mean corrections per hole " << FormatFixed(fresh.mean_iterations, 3) << " (cost "
-          << FormatFixed(fresh.cycle_cost, 3) << "); total cost "
-          << FormatFixed(fresh.total_cost, 3) << "\n";
-  summary << "holes within every limit: fresh run (seed " << study.seed + 1 << ", " << fresh_samples
-          << " samples) " << FormatFixed(fresh.conformance_pct, 2) << " % ["
-          << FormatFixed(fresh.ci_lo, 2) << ", " << FormatFixed(fresh.ci_hi, 2) << "], search run "
-          << FormatFixed(runs[best].conformance_pct, 2) << " % ["
-          << FormatFixed(runs[best].ci_lo, 2) << ", " << FormatFixed(runs[best].ci_hi, 2)
-          << "]; target " << FormatNumber(target) << " % at the lower bound\n";
-  outcome.summary = summary.str();
   return outcome;
 }
 

@@ -7,10 +7,12 @@
 //   t1 / t2 = (b1 g2 / (b2 g1))^(1/3).
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
 
 #include "io/csv.h"
+#include "io/number_format.h"
 #include "study/cost_allocation_study.h"
 #include "support/run_command.h"
 
@@ -25,7 +27,7 @@ const std::string kConfigs = std::string(POSEBUDGET_SOURCE_DIR) + "/configs/";
 // One drill hole at the panel's centre, the panel's four reference holes;
 // the instrument's own noise off so that the tracker's error is the in-situ
 // term alone (isotropic, sigma = in_situ_sigma_mm per axis).
-std::string KnownAnswerStudy(std::int64_t samples, int max_steps) {
+std::string KnownAnswerStudy(std::int64_t samples, int max_steps, double target_pct = 90) {
   return "study: {name: known_answer, type: allocation, samples: " + std::to_string(samples) +
          ", seed: 11}\n"
          "robot: " +
@@ -64,7 +66,9 @@ std::string KnownAnswerStudy(std::int64_t samples, int max_steps) {
          "      bounds: [0.002, 0.06]\n"
          "      start: 0.02\n"
          "      cost: {reciprocal: {a: 0, b: 0.1}}\n"
-         "  target: {conformance_pct: 90, confidence: 0.95}\n"
+         "  target: {conformance_pct: " +
+         FormatNumber(target_pct) +
+         ", confidence: 0.95}\n"
          "  search: {max_steps: " +
          std::to_string(max_steps) + ", min_radius: 0.01}\n";
 }
@@ -134,10 +138,129 @@ TEST(CostAllocationStudy, ReciprocalCostsMeetTheLagrangeClosedForm) {
   // the fresh run's half-width (1.96 x 0.57 to 0.64 points at 2000 samples
   // at 91 to 93 %) and is not far above that (within one more, plus the
   // trust region's last step).
-  const double lower_bound = std::stod(rows[6].fields[3]);
+  const double lower_bound = std::stod(rows[6].fields[4]);
   EXPECT_EQ(rows[6].fields[0], "holes_conformance_pct_search_seed_11");
   EXPECT_GE(lower_bound, 90.0 + 1.1);
   EXPECT_LE(lower_bound, 90.0 + 4.0) << outcome.summary;
+}
+
+// The in-plane error's covariance (mm^2) of the one hole over a run: the
+// sample covariance of its (Tag X, Tag Y) components.
+Eigen::Matrix2d InplaneCovariance(const Study& study) {
+  StudyRunOptions options;
+  StudyProgress progress(options, study.samples);
+  const auto component = [](bool y) {
+    return [y](const HoleOutcome& h) {
+      return h.HasResidual() ? (y ? h.compensated.position_y_mm : h.compensated.position_x_mm)
+                             : std::nan("");
+    };
+  };
+  const VariantResult r =
+      RunStudyVariant(study, study.samples, {component(false), component(true)}, progress);
+  Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::int64_t n = 0;
+  for (std::size_t i = 0; i < r.values[0].size(); ++i) {
+    const Eigen::Vector2d e(r.values[0][i], r.values[1][i]);
+    if (!e.allFinite()) continue;
+    mean += e;
+    sum += e * e.transpose();
+    ++n;
+  }
+  mean /= static_cast<double>(n);
+  return (sum - static_cast<double>(n) * mean * mean.transpose()) / static_cast<double>(n - 1);
+}
+
+// P(|e| <= limit) for a zero-mean 2-D Gaussian e of covariance `s`: with e =
+// S^(1/2) z, |e|^2 = z' S z, and |z|^2 is chi-square with 2 degrees of
+// freedom along every direction u of z, so P = mean over the direction of
+// 1 - exp(-limit^2 / (2 u' S u)). The integrand is smooth and periodic: the
+// trapezoid rule on 720 angles is exact to rounding.
+double GaussianDiskProbability(const Eigen::Matrix2d& s, double limit) {
+  constexpr int kAngles = 720;
+  double sum = 0.0;
+  for (int k = 0; k < kAngles; ++k) {
+    const double a = 2.0 * M_PI * k / kAngles;
+    const Eigen::Vector2d u(std::cos(a), std::sin(a));
+    sum += 1.0 - std::exp(-limit * limit / (2.0 * u.dot(s * u)));
+  }
+  return sum / kAngles;
+}
+
+TEST(CostAllocationStudy, CostMeetsTheClosedFormOptimumWithinItsU) {
+  // A 95 % target: the search's rule asks the search run's lower end to clear
+  // 95 plus the fresh run's half-width, i.e. an estimated conformance c* =
+  // 95 + 1.96 (1 + 1) se(c*), se(c) = sqrt(c (100 - c) / (n - 1)) for one
+  // hole per sample.
+  testing::TempDirectory temp("posebudget");
+  const std::int64_t samples = 2000;
+  const fs::path file = temp.path() / "known_answer.yaml";
+  WriteWholeFile(file, KnownAnswerStudy(samples, 12, 95));
+  const Study study = LoadStudy(file.string());
+
+  // The truth: each source's covariance per unit variance, from runs of
+  // their own (seed + 2); the in-plane error is linear in both inputs, so
+  // its covariance is t1^2 A + t2^2 B and the conformance is exact in it.
+  Study alone = study;
+  alone.seed = study.seed + 2;
+  alone.samples = 6000;
+  alone.sources[static_cast<int>(ErrorSource::kTracker)] = false;
+  const Eigen::Matrix2d a = InplaneCovariance(alone) / (0.05 * 0.05);
+  alone.sources = study.sources;
+  alone.sources[static_cast<int>(ErrorSource::kReferenceHoles)] = false;
+  const Eigen::Matrix2d b = InplaneCovariance(alone) / (0.02 * 0.02);
+  const auto conformance = [&](double t1, double t2) {
+    return 100.0 * GaussianDiskProbability(t1 * t1 * a + t2 * t2 * b, 0.1);
+  };
+  double required = 95.0;  // the fixed point c* of the search's rule
+  for (int i = 0; i < 50; ++i) {
+    required = 95.0 + 1.96 * 2.0 * std::sqrt(required * (100 - required) / (samples - 1));
+  }
+  // The cheapest point on c = c*: for each t1, the t2 on the boundary (the
+  // conformance falls with t2) by bisection; then golden section over t1.
+  const auto boundary_cost = [&](double t1) {
+    double lo = 0.002, hi = 0.06;
+    if (conformance(t1, lo) < required) return 1e9;
+    for (int i = 0; i < 60; ++i) (conformance(t1, 0.5 * (lo + hi)) >= required ? lo : hi) = 0.5 * (lo + hi);
+    return 1.0 / t1 + 0.1 / lo;
+  };
+  double lo = 0.005, hi = 0.15;  // the cost along the boundary is unimodal in t1
+  for (int i = 0; i < 100; ++i) {
+    const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+    (boundary_cost(m1) < boundary_cost(m2) ? hi : lo) = boundary_cost(m1) < boundary_cost(m2) ? m2 : m1;
+  }
+  const double optimum_cost = boundary_cost(0.5 * (lo + hi));
+
+  StudyRunOptions options;
+  options.output_directory = (temp.path() / "reports").string();
+  const StudyOutcome outcome = RunStudy(study, options);
+  ASSERT_FALSE(outcome.interrupted);
+  const std::vector<CsvRow> rows =
+      ReadCsvFile((temp.path() / "reports" / "cost_allocation.csv").string());
+  ASSERT_GE(rows.size(), 5u);
+  ASSERT_EQ(rows[4].fields[0], "total_cost");
+  EXPECT_EQ(rows[4].fields.back(), "verified") << outcome.summary;
+  const double cost = std::stod(rows[4].fields[9]);
+  ASSERT_FALSE(rows[4].fields[10].empty()) << outcome.summary;
+  const double cost_u = std::stod(rows[4].fields[10]);
+  // The search's point is where its estimated conformance, on its own
+  // samples, meets c*: the truth there is c* within the estimate's standard
+  // error, which the allocation's u carries to the cost through the local
+  // slope. The truth has its own error: each covariance from 6000 samples
+  // has a relative SE of about 1/sqrt(6000) = 1.3 %, and the boundary cost
+  // scales as the square root of the covariance, 0.65 %. Two of their
+  // combined u (the issue's +-2u; the seed is fixed, so the test is
+  // deterministic): before the search converged on the constraint it
+  // reported 26.27 against this optimum of 24.77, 3.7 u above.
+  const double truth_u = 0.0065 * optimum_cost;
+  EXPECT_NEAR(cost, optimum_cost, 2.0 * std::hypot(cost_u, truth_u))
+      << "optimum " << optimum_cost << " at t1 " << 0.5 * (lo + hi) << ", c* " << required
+      << "\n"
+      << outcome.summary;
+  // The u is the conformance's SE through the slope, not a blanket: at
+  // 2000 samples and c* = 96.6 % a few per cent of the cost.
+  EXPECT_GT(cost_u, 0.005 * cost);
+  EXPECT_LT(cost_u, 0.05 * cost);
 }
 
 // The known-answer study's text up to its allocation section, then `section`.
@@ -166,11 +289,12 @@ TEST(CostAllocationStudy, ReportsAreIdenticalForOneAndTwoThreads) {
       EXPECT_EQ(reports, first);
     }
   }
-  // 5 design runs + at most 2 steps + the fresh run, all listed.
+  // 5 design runs + at most 2 steps + at most 4 line-search runs + the
+  // fresh run, all listed.
   const std::vector<CsvRow> search =
       ReadCsvFile((temp.path() / "t1" / "cost_allocation_search.csv").string());
   EXPECT_GE(search.size(), 1u + 5 + 1);
-  EXPECT_LE(search.size(), 1u + 5 + 2 + 1);
+  EXPECT_LE(search.size(), 1u + 5 + 2 + 4 + 1);
   EXPECT_EQ(search.back().fields[1], "verification");
 }
 
@@ -229,6 +353,69 @@ TEST(CostAllocationStudy, BadParametersAreRejectedBeforeAnyWork) {
                       "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
                       "cost: {reciprocal: {b: 1}}}\n",
                   "allocation.target: missing required key");
+  // An integer parameter's bounds are checked as rounded: [0.05, 3] takes
+  // 0, where a reciprocal cost is infinite.
+  expect_rejected(head +
+                      "    - {path: compensation.max_iterations, bounds: [0.05, 3], integer: true, "
+                      "cost: {reciprocal: {b: 1}}}\n" +
+                      target,
+                  "study.yaml:20:51: allocation.parameters[0].bounds: a reciprocal cost a + b/t "
+                  "needs a lower bound > 0 (rounded to the integers [0, 3])");
+  expect_rejected(head +
+                      "    - {path: compensation.max_iterations, bounds: [2.6, 3.4], integer: true, "
+                      "cost: {exponential: {b: 1, c: 1}}}\n" +
+                      target,
+                  "allocation.parameters[0].bounds: an integer parameter needs bounds that round "
+                  "to two different integers (rounded to the integers [3, 3])");
+  // Costs beyond +-1e15 (sums and table differences would overflow).
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
+                      "cost: {table: [[0, 1], [1, -1e308]]}}\n" +
+                      target,
+                  "study.yaml:20:92: allocation.parameters[0].cost.table: expected a cost within "
+                  "+-1e+15, got -1e+308");
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
+                      "cost: {reciprocal: {b: 1e307}}}\n" +
+                      target,
+                  "allocation.parameters[0].cost: the cost at 0.01 is beyond +-1e+15");
+  expect_rejected(head +
+                      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
+                      "cost: {reciprocal: {b: 1}}}\n" +
+                      "  cost_per_iteration: 1e300\n" + target,
+                  "allocation.cost_per_iteration: expected a number in [0, 1e+15]");
+  // A path twice, and a path into the study section (read before the
+  // variants are made, so it would change nothing).
+  const std::string tracker =
+      "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
+      "cost: {reciprocal: {b: 1}}}\n";
+  expect_rejected(head + tracker + tracker + target,
+                  "study.yaml:21:14: allocation.parameters[1].path: the path "
+                  "'errors.tracker.in_situ_sigma_mm' is already allocation.parameters[0]'s");
+  expect_rejected(head + tracker +
+                      "    - {path: study.samples, bounds: [10, 20], cost: {reciprocal: {b: 1}}}\n" +
+                      target,
+                  "study.yaml:21:14: allocation.parameters[1].path: a path into the 'study' "
+                  "section has no effect");
+}
+
+// A run that fails validation leaves the earlier report set as it was.
+TEST(CostAllocationStudy, ARejectedRunKeepsTheEarlierReportSet) {
+  testing::TempDirectory temp("posebudget");
+  const fs::path file = temp.path() / "study.yaml";
+  const fs::path out = temp.path() / "out";
+  WriteWholeFile(file, KnownAnswerStudy(10, 0));
+  const auto first = testing::RunPosebudget("run " + file.string() + " --quiet --out " + out.string());
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::string before = testing::ReadWholeFile(out / "cost_allocation.csv");
+  WriteWholeFile(file, WithAllocation("allocation:\n  parameters:\n"
+                                      "    - {path: compensation.max_iterations, bounds: [0.05, 3], "
+                                      "integer: true, cost: {reciprocal: {b: 1}}}\n"
+                                      "  target: {conformance_pct: 90}\n"));
+  const auto second =
+      testing::RunPosebudget("run " + file.string() + " --quiet --out " + out.string());
+  EXPECT_EQ(second.exit_code, 2) << second.err;
+  EXPECT_EQ(testing::ReadWholeFile(out / "cost_allocation.csv"), before);
 }
 
 }  // namespace
