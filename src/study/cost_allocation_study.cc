@@ -139,13 +139,13 @@ std::pair<double, double> WrittenBounds(const AllocationParameter& p) {
 void CheckParameter(const ConfigReader& p, const Study& study, const AllocationParameter& parameter,
                     const std::vector<AllocationParameter>& earlier) {
   const auto [lower, upper] = WrittenBounds(parameter);
-  const std::string rounded = parameter.integer ? " (rounded to the integers [" +
-                                                      FormatNumber(lower) + ", " +
-                                                      FormatNumber(upper) + "])"
-                                                : "";
+  const std::string rounded =
+      parameter.integer
+          ? " (rounded to the integers [" + FormatNumber(lower) + ", " + FormatNumber(upper) + "])"
+          : "";
   if (parameter.integer && !(lower < upper)) {
-    p.Fail("bounds", "an integer parameter needs bounds that round to two different integers" +
-                         rounded);
+    p.Fail("bounds",
+           "an integer parameter needs bounds that round to two different integers" + rounded);
   }
   const CostModel& cost = parameter.cost;
   if (cost.kind == CostModel::Kind::kReciprocal && lower <= 0) {
@@ -160,8 +160,8 @@ void CheckParameter(const ConfigReader& p, const Study& study, const AllocationP
   // The models are monotone between table rows: the bounds hold the extremes.
   for (const double t : {lower, upper}) {
     if (!(std::abs(cost.Cost(t)) <= kMaxCost)) {
-      p.Fail("cost", "the cost at " + FormatNumber(t) + " is beyond +-" + FormatNumber(kMaxCost) +
-                         rounded);
+      p.Fail("cost",
+             "the cost at " + FormatNumber(t) + " is beyond +-" + FormatNumber(kMaxCost) + rounded);
     }
   }
   const std::string& path = parameter.path;
@@ -523,7 +523,8 @@ class AllocationSearch {
 
   // The allocation's u at `x` (normalised) from the conformance's standard
   // error `u_pct`: the surrogate boundary's displacement along its normal
-  // that a conformance change of u_pct makes (integer parameters held),
+  // that a conformance change of u_pct makes (integer parameters and those
+  // at a bound held),
   // through the fitted local slope. Empty when the surrogate has no slope.
   std::optional<std::vector<double>> BoundaryShift(const std::vector<double>& x,
                                                    double u_pct) const {
@@ -536,7 +537,8 @@ class AllocationSearch {
     double norm2 = 0.0;
     for (std::size_t j = 0; j < x.size(); ++j) {
       const AllocationParameter& p = settings_.parameters[j];
-      if (p.integer) continue;
+      // Held: integers, and a parameter at a bound (an active constraint).
+      if (p.integer || x[j] <= 1e-9 || x[j] >= 1.0 - 1e-9) continue;
       const double scale = std::max(std::abs(p.lower), std::abs(p.upper));
       gradient[j] = dc_dy * index_[static_cast<Eigen::Index>(j) + 1] * 2.0 * values[j] *
                     (p.upper - p.lower) / (scale * scale);
@@ -726,7 +728,7 @@ void RunLineSearch(const Study& study, AllocationSearch& search, StudyProgress& 
       Evaluation e = search.Evaluate("line", mid, study.seed, study.samples);
       e.radius = 0.5 * MaxDistance(inside, outside);
       const bool better = e.meets_target && e.total_cost < s->Best().total_cost;
-      e.decision = better            ? "line search: accepted"
+      e.decision = better           ? "line search: accepted"
                    : e.meets_target ? "line search: costs more"
                                     : "line search: below the target";
       (e.meets_target ? inside : outside) = mid;
@@ -824,7 +826,10 @@ void WriteAllocationCsv(const Study& study, const AllocationResult& a, std::ostr
     csv.Text(p.path).Text("parameter");
     ValueWithU(csv, fresh.values[j], a.u.values ? std::optional((*a.u.values)[j]) : std::nullopt,
                z);
-    csv.Number(p.lower).Number(p.upper).Text(p.cost.Describe()).Number(p.cost.Cost(fresh.values[j]));
+    csv.Number(p.lower)
+        .Number(p.upper)
+        .Text(p.cost.Describe())
+        .Number(p.cost.Cost(fresh.values[j]));
     OptionalNumber(csv, a.u.costs ? std::optional((*a.u.costs)[j]) : std::nullopt);
     csv.Text(a.status).EndRow();
   }
@@ -869,8 +874,8 @@ void WriteSearchCsv(const Study& study, const SearchState& s, const Evaluation& 
   for (const AllocationParameter& p : settings.parameters) header.push_back(PathColumnName(p.path));
   for (const char* c :
        {"parameter_cost", "mean_iterations", "cycle_cost", "total_cost", "holes_conformance_pct",
-        "conformance_ci_lo", "conformance_ci_hi", "required_ci_lo", "meets_target",
-        "trust_radius", "decision", "optimizer"}) {
+        "conformance_ci_lo", "conformance_ci_hi", "required_ci_lo", "meets_target", "trust_radius",
+        "decision", "optimizer"}) {
     header.push_back(c);
   }
   csv.Header(header);
@@ -882,7 +887,10 @@ void WriteSearchCsv(const Study& study, const SearchState& s, const Evaluation& 
     csv.Integer(static_cast<std::int64_t>(i + 1)).Text(e.role);
     csv.Integer(static_cast<std::int64_t>(e.seed)).Integer(e.samples);
     for (const double v : e.values) csv.Number(v);
-    csv.Number(e.parameter_cost).Number(e.mean_iterations).Number(e.cycle_cost).Number(e.total_cost);
+    csv.Number(e.parameter_cost)
+        .Number(e.mean_iterations)
+        .Number(e.cycle_cost)
+        .Number(e.total_cost);
     csv.Number(e.conformance_pct).Number(e.ci_lo).Number(e.ci_hi);
     csv.Number(settings.conformance_pct + e.margin_pct)
         .Text(e.meets_target ? "true" : "false")
@@ -916,8 +924,8 @@ std::string AllocationSummary(const Study& study, const AllocationResult& a) {
   summary << "  mean corrections per hole " << FormatFixed(fresh.mean_iterations, 3) << " (cost "
           << FormatFixed(fresh.cycle_cost, 3) << "); total cost "
           << FormatFixed(fresh.total_cost, 3) << UText(a.u.total_cost) << "\n";
-  summary << "holes within every limit: fresh run (seed " << study.seed + 1 << ", "
-          << fresh.samples << " samples) " << FormatFixed(fresh.conformance_pct, 2) << " % ["
+  summary << "holes within every limit: fresh run (seed " << study.seed + 1 << ", " << fresh.samples
+          << " samples) " << FormatFixed(fresh.conformance_pct, 2) << " % ["
           << FormatFixed(fresh.ci_lo, 2) << ", " << FormatFixed(fresh.ci_hi, 2) << "], search run "
           << FormatFixed(best.conformance_pct, 2) << " % [" << FormatFixed(best.ci_lo, 2) << ", "
           << FormatFixed(best.ci_hi, 2) << "]; target " << FormatNumber(settings.conformance_pct)
@@ -944,7 +952,7 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
   const int search_runs = search.runs();
   Evaluation fresh = search.Evaluate("verification", state.Best().x, study.seed + 1, fresh_samples);
   fresh.decision = "fresh verification of the best point";
-  const AllocationResult result{state,           fresh,         u, SearchStatus(state, fresh),
+  const AllocationResult result{state,          fresh,      u, SearchStatus(state, fresh),
                                 search_samples, search_runs};
 
   // Every text is made before the set is committed: a number that cannot be

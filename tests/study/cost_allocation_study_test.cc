@@ -89,6 +89,16 @@ double MeanSquare(const Study& study) {
   return sum / static_cast<double>(n);
 }
 
+// Runs `study` into `directory` and reads its cost_allocation.csv.
+std::vector<CsvRow> RunAndReadAllocation(const Study& study, const fs::path& directory,
+                                         StudyOutcome* outcome) {
+  StudyRunOptions options;
+  options.output_directory = directory.string();
+  *outcome = RunStudy(study, options);
+  EXPECT_FALSE(outcome->interrupted);
+  return ReadCsvFile((directory / "cost_allocation.csv").string());
+}
+
 TEST(CostAllocationStudy, ReciprocalCostsMeetTheLagrangeClosedForm) {
   testing::TempDirectory temp("posebudget");
   const std::int64_t samples = 2000;
@@ -112,12 +122,8 @@ TEST(CostAllocationStudy, ReciprocalCostsMeetTheLagrangeClosedForm) {
   const double g2 = MeanSquare(alone) / (0.02 * 0.02);
   const double closed_form_ratio = std::cbrt((1.0 * g2) / (0.1 * g1));
 
-  StudyRunOptions options;
-  options.output_directory = (temp.path() / "reports").string();
-  const StudyOutcome outcome = RunStudy(study, options);
-  ASSERT_FALSE(outcome.interrupted);
-  const std::vector<CsvRow> rows =
-      ReadCsvFile((temp.path() / "reports" / "cost_allocation.csv").string());
+  StudyOutcome outcome;
+  const std::vector<CsvRow> rows = RunAndReadAllocation(study, temp.path() / "reports", &outcome);
   ASSERT_GE(rows.size(), 3u);
   const double t1 = std::stod(rows[1].fields[2]), t2 = std::stod(rows[2].fields[2]);
   EXPECT_EQ(rows[1].fields.back(), "verified") << outcome.summary;
@@ -221,22 +227,25 @@ TEST(CostAllocationStudy, CostMeetsTheClosedFormOptimumWithinItsU) {
   const auto boundary_cost = [&](double t1) {
     double lo = 0.002, hi = 0.06;
     if (conformance(t1, lo) < required) return 1e9;
-    for (int i = 0; i < 60; ++i) (conformance(t1, 0.5 * (lo + hi)) >= required ? lo : hi) = 0.5 * (lo + hi);
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (conformance(t1, mid) >= required ? lo : hi) = mid;
+    }
     return 1.0 / t1 + 0.1 / lo;
   };
   double lo = 0.005, hi = 0.15;  // the cost along the boundary is unimodal in t1
   for (int i = 0; i < 100; ++i) {
     const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
-    (boundary_cost(m1) < boundary_cost(m2) ? hi : lo) = boundary_cost(m1) < boundary_cost(m2) ? m2 : m1;
+    if (boundary_cost(m1) < boundary_cost(m2)) {
+      hi = m2;
+    } else {
+      lo = m1;
+    }
   }
   const double optimum_cost = boundary_cost(0.5 * (lo + hi));
 
-  StudyRunOptions options;
-  options.output_directory = (temp.path() / "reports").string();
-  const StudyOutcome outcome = RunStudy(study, options);
-  ASSERT_FALSE(outcome.interrupted);
-  const std::vector<CsvRow> rows =
-      ReadCsvFile((temp.path() / "reports" / "cost_allocation.csv").string());
+  StudyOutcome outcome;
+  const std::vector<CsvRow> rows = RunAndReadAllocation(study, temp.path() / "reports", &outcome);
   ASSERT_GE(rows.size(), 5u);
   ASSERT_EQ(rows[4].fields[0], "total_cost");
   EXPECT_EQ(rows[4].fields.back(), "verified") << outcome.summary;
@@ -254,8 +263,7 @@ TEST(CostAllocationStudy, CostMeetsTheClosedFormOptimumWithinItsU) {
   // reported 26.27 against this optimum of 24.77, 3.7 u above.
   const double truth_u = 0.0065 * optimum_cost;
   EXPECT_NEAR(cost, optimum_cost, 2.0 * std::hypot(cost_u, truth_u))
-      << "optimum " << optimum_cost << " at t1 " << 0.5 * (lo + hi) << ", c* " << required
-      << "\n"
+      << "optimum " << optimum_cost << " at t1 " << 0.5 * (lo + hi) << ", c* " << required << "\n"
       << outcome.summary;
   // The u is the conformance's SE through the slope, not a blanket: at
   // 2000 samples and c* = 96.6 % a few per cent of the cost.
@@ -361,12 +369,13 @@ TEST(CostAllocationStudy, BadParametersAreRejectedBeforeAnyWork) {
                       target,
                   "study.yaml:20:51: allocation.parameters[0].bounds: a reciprocal cost a + b/t "
                   "needs a lower bound > 0 (rounded to the integers [0, 3])");
-  expect_rejected(head +
-                      "    - {path: compensation.max_iterations, bounds: [2.6, 3.4], integer: true, "
-                      "cost: {exponential: {b: 1, c: 1}}}\n" +
-                      target,
-                  "allocation.parameters[0].bounds: an integer parameter needs bounds that round "
-                  "to two different integers (rounded to the integers [3, 3])");
+  expect_rejected(
+      head +
+          "    - {path: compensation.max_iterations, bounds: [2.6, 3.4], integer: true, "
+          "cost: {exponential: {b: 1, c: 1}}}\n" +
+          target,
+      "allocation.parameters[0].bounds: an integer parameter needs bounds that round "
+      "to two different integers (rounded to the integers [3, 3])");
   // Costs beyond +-1e15 (sums and table differences would overflow).
   expect_rejected(head +
                       "    - {path: errors.tracker.in_situ_sigma_mm, bounds: [0.01, 0.05], "
@@ -392,11 +401,11 @@ TEST(CostAllocationStudy, BadParametersAreRejectedBeforeAnyWork) {
   expect_rejected(head + tracker + tracker + target,
                   "study.yaml:21:14: allocation.parameters[1].path: the path "
                   "'errors.tracker.in_situ_sigma_mm' is already allocation.parameters[0]'s");
-  expect_rejected(head + tracker +
-                      "    - {path: study.samples, bounds: [10, 20], cost: {reciprocal: {b: 1}}}\n" +
-                      target,
-                  "study.yaml:21:14: allocation.parameters[1].path: a path into the 'study' "
-                  "section has no effect");
+  expect_rejected(
+      head + tracker +
+          "    - {path: study.samples, bounds: [10, 20], cost: {reciprocal: {b: 1}}}\n" + target,
+      "study.yaml:21:14: allocation.parameters[1].path: a path into the 'study' "
+      "section has no effect");
 }
 
 // A run that fails validation leaves the earlier report set as it was.
@@ -405,13 +414,15 @@ TEST(CostAllocationStudy, ARejectedRunKeepsTheEarlierReportSet) {
   const fs::path file = temp.path() / "study.yaml";
   const fs::path out = temp.path() / "out";
   WriteWholeFile(file, KnownAnswerStudy(10, 0));
-  const auto first = testing::RunPosebudget("run " + file.string() + " --quiet --out " + out.string());
+  const auto first =
+      testing::RunPosebudget("run " + file.string() + " --quiet --out " + out.string());
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const std::string before = testing::ReadWholeFile(out / "cost_allocation.csv");
-  WriteWholeFile(file, WithAllocation("allocation:\n  parameters:\n"
-                                      "    - {path: compensation.max_iterations, bounds: [0.05, 3], "
-                                      "integer: true, cost: {reciprocal: {b: 1}}}\n"
-                                      "  target: {conformance_pct: 90}\n"));
+  WriteWholeFile(file,
+                 WithAllocation("allocation:\n  parameters:\n"
+                                "    - {path: compensation.max_iterations, bounds: [0.05, 3], "
+                                "integer: true, cost: {reciprocal: {b: 1}}}\n"
+                                "  target: {conformance_pct: 90}\n"));
   const auto second =
       testing::RunPosebudget("run " + file.string() + " --quiet --out " + out.string());
   EXPECT_EQ(second.exit_code, 2) << second.err;
