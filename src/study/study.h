@@ -122,7 +122,7 @@ struct AllocationSettings {
   int max_steps = 10;               // trust-region steps, each verified by a run
   double initial_radius = 0.25;     // trust region, as a fraction of each range
   double min_radius = 0.02;
-  int line_search_steps = 4;  // bisections toward the boundary after the trust region
+  int line_search_steps = 4;              // bisections toward the boundary after the trust region
   std::int64_t verification_samples = 0;  // of the fresh run; 0: study.samples
 };
 
