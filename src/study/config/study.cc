@@ -537,7 +537,6 @@ Study ReadStudy(const StudyTree& source) {
   }
   top.Finish();
   study.resolved.Set("files", source.files);
-  if (type.check) type.check(study);
   CheckPrecisionTargets(study);
 
   const std::string problem = study.errors.Validate();
@@ -591,7 +590,11 @@ void ApplyOverrides(StudyTree* tree, const StudyOverrides& overrides) {
 Study LoadStudy(const std::string& path, const StudyOverrides& overrides) {
   StudyTree tree = LoadStudyTree(path);
   ApplyOverrides(&tree, overrides);
-  return ReadStudy(tree);
+  Study study = ReadStudy(tree);
+  // After the read, not inside it: the checks read the study's variants
+  // again (ReadStudy on plain trees), which then never calls back here.
+  if (const auto check = StudyTypeOf(study.type).check) check(study);
+  return study;
 }
 
 void SetTreeNumber(ConfigNode* tree, const std::string& path, double value) {

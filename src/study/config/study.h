@@ -193,7 +193,7 @@ StudyTree LoadStudyTree(const std::string& path);
 void ApplyOverrides(StudyTree* tree, const StudyOverrides& overrides);
 // Reads and validates a study from its tree. Throws ConfigError / InputError.
 Study ReadStudy(const StudyTree& tree);
-// All three.
+// All three, then the type's check of its variants (StudyTypeEntry::check).
 Study LoadStudy(const std::string& path, const StudyOverrides& overrides = {});
 
 // Sets the number at `path` ("a.b[2].c") in the tree; throws InputError
