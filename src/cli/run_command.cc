@@ -25,11 +25,26 @@ struct RunArguments {
   bool quiet = false;
   bool progress = false;
   bool no_html = false;
+  bool strict = false;
 };
 
-void PrintWarnings(const Study& study) {
-  for (const std::string& warning : study.warnings) std::cerr << "warning: " << warning << "\n";
+// The study's validation warnings on stderr; under --strict they are
+// errors: the same text, exit 2 before any work. Returns the exit status,
+// or -1 to go on.
+int ReportWarnings(const Study& study, bool strict) {
+  for (const StudyWarning& warning : study.warnings) {
+    std::cerr << warning.Text(strict ? "error" : "warning") << "\n";
+  }
+  if (!strict || study.warnings.empty()) return -1;
+  std::cerr << "error: " << study.warnings.size()
+            << (study.warnings.size() == 1 ? " warning" : " warnings")
+            << " with --strict: nothing was run\n";
+  return 2;
 }
+
+const char* const kStrictHelp =
+    "Treat validation warnings (values outside the typical range of real cells, drill holes "
+    "the nominal cell cannot reach) as errors: exit 2 before any work";
 
 int MaxThreads() {
   // Each thread holds a simulator workspace and its own histograms (a few
@@ -66,10 +81,11 @@ CommandAction AddRunCommand(CLI::App& app) {
       ->excludes(quiet);
   command->add_flag("--no-html", args->no_html,
                     "Do not write report.html (the HTML report) beside the CSVs");
+  command->add_flag("--strict", args->strict, kStrictHelp);
   return [command, args]() -> int {
     if (!command->parsed()) return -1;
     const Study study = LoadStudy(args->study_file, StudyOverrides{args->samples, args->seed});
-    PrintWarnings(study);
+    if (const int status = ReportWarnings(study, args->strict); status >= 0) return status;
 
     InstallInterruptHandlers();
     ProgressLine progress(study.samples, args->quiet, args->progress);
@@ -106,13 +122,15 @@ CommandAction AddRunCommand(CLI::App& app) {
 
 CommandAction AddValidateCommand(CLI::App& app) {
   auto file = std::make_shared<std::string>();
+  auto strict = std::make_shared<bool>(false);
   CLI::App* command = app.add_subcommand(
       "validate", "Check a study and every piece it names, without running anything.");
   command->add_option("study", *file, "Study file (YAML)")->required();
-  return [command, file]() -> int {
+  command->add_flag("--strict", *strict, kStrictHelp);
+  return [command, file, strict]() -> int {
     if (!command->parsed()) return -1;
     const Study study = LoadStudy(*file);
-    PrintWarnings(study);
+    if (const int status = ReportWarnings(study, *strict); status >= 0) return status;
     int sources_on = 0;
     std::string names;
     for (int i = 0; i < kErrorSourceCount; ++i) {

@@ -22,15 +22,16 @@ const std::vector<std::vector<std::string>> kTransverseKeys = {{"transverse"},
 const std::vector<std::vector<std::string>> kRepeatabilityKeys = {{"rp_mm"}, {"position_mm"}};
 
 // The largest magnitude of a distribution's parameters, from the unit its
-// key names (position_mm, alpha_deg, delta_k).
+// key names (position_mm, alpha_deg, delta_k): every distribution is an
+// error (see io/input_limits.h).
 double MagnitudeForUnitOf(const std::string& key) {
   auto ends_with = [&](const std::string& suffix) {
     return key.size() >= suffix.size() &&
            key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
-  if (ends_with("_deg")) return kMaxAngleDeg;
+  if (ends_with("_deg")) return kMaxAngleErrorDeg;
   if (ends_with("_k")) return kMaxTemperatureDeltaK;
-  return kMaxLengthMm;  // _mm, and any length-like key without a unit
+  return kMaxErrorMm;  // _mm, and any length-like key without a unit
 }
 
 Distribution ReadDistributionNode(const ConfigReader& parent, const std::string& key) {
@@ -151,8 +152,9 @@ TrackerClass ReadTrackerClass(const ConfigReader& r) {
     auto term = [&](const std::string& key) {
       DistanceDependentTerm t;
       n.ReadMap(key, [&](const ConfigReader& m) {
-        t.constant_um = factor * m.Number("constant_um", Within(1e3 * kMaxLengthMm, AtLeast(0)));
-        t.per_m_um = factor * m.Number("per_m_um", 0.0, Within(1e3 * kMaxLengthMm, AtLeast(0)));
+        const NumberRule noise_um = Within(1e3 * kMaxErrorMm, AtLeast(0));
+        t.constant_um = factor * m.Number("constant_um", noise_um);
+        t.per_m_um = factor * m.Number("per_m_um", 0.0, noise_um);
       });
       return t;
     };
@@ -459,7 +461,7 @@ ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask) {
           [&](const ConfigReader& s) { m.reference_hole_mm = ReadDistribution(s, "position_mm"); });
   section(ErrorSource::kTracker, [&](const ConfigReader& s) {
     m.tracker.in_situ_sigma_mm =
-        s.Number("in_situ_sigma_mm", 0.0, Within(kMaxLengthMm, AtLeast(0)));
+        s.Number("in_situ_sigma_mm", 0.0, Within(kMaxErrorMm, AtLeast(0)));
   });
   section(ErrorSource::kFitting, [&](const ConfigReader& s) {
     m.gauge_form_mm = ReadDistribution(s, "gauge_form_mm");
@@ -479,7 +481,7 @@ ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask) {
     if (s.Alternative(kRepeatabilityKeys) == 0) {
       // ISO 9283 RP as a data sheet gives it, converted to a per-axis sigma.
       m.robot_repeatability.position_mm = Distribution::Normal(
-          RepeatabilitySigmaFromRpMm(s.Number("rp_mm", Within(kMaxLengthMm, AtLeast(0)))));
+          RepeatabilitySigmaFromRpMm(s.Number("rp_mm", Within(kMaxErrorMm, AtLeast(0)))));
     } else {
       m.robot_repeatability.position_mm = ReadDistribution(s, "position_mm");
     }

@@ -48,6 +48,12 @@ TrackerClass ReadTrackerClass(const ConfigReader& reader);
 
 EndEffectorDesign ReadEndEffector(const ConfigReader& reader);
 
+// The workpiece piece: `name`, `reference_holes` ({id, position_mm,
+// normal}: the normal only spans the tangent plane its error lies in, of
+// either sign) and `drill_holes` ({id, position_mm, normal, x_axis}).
+// A drill hole's `normal` is its Tag Z, the drilling direction: it points
+// INTO the skin, the opposite of CAD's outward surface normal (with
+// outward normals no hole is reachable, which ReadStudy reports as such).
 WorkpieceDesign ReadWorkpiece(const ConfigReader& reader);
 // Rejects fewer than 3 reference holes, (nearly) collinear ones, duplicate
 // ids and zero-length normals, naming `where` (e.g. "layout 'corners'").

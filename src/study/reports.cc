@@ -86,7 +86,14 @@ void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
                    const UncertaintySettings& settings, const std::string& column,
                    std::vector<std::string>* flags) {
   bool resolved = e.u.has_value();
-  if (resolved && resolution > 0 && *e.u < resolution) {
+  // A quantile, or an end of its interval, among values beyond the
+  // statistics' range is +infinity: the estimate is written as far as it
+  // is known (an empty value beyond the range), never as a non-finite number.
+  if (resolved && !(std::isfinite(e.value) && std::isfinite(*e.u) && std::isfinite(*e.ci_lo) &&
+                    std::isfinite(*e.ci_hi))) {
+    resolved = false;
+    flags->push_back(column + "_u:beyond_statistics_range");
+  } else if (resolved && resolution > 0 && *e.u < resolution) {
     resolved = false;
     flags->push_back(column + "_u:unresolved_below_histogram_bin");
   } else if (!e.flag.empty()) {
@@ -473,7 +480,7 @@ std::string ManifestJson(const Study& study, const RunSummary& run,
   }
   for (const auto& [key, text] : sections) json.Raw(key, text);
   json.BeginArray("warnings");
-  for (const std::string& w : study.warnings) json.String(w);
+  for (const StudyWarning& w : study.warnings) json.String(w.Text("warning"));
   for (const std::string& w : run_warnings) json.String(w);
   json.EndArray();
   json.BeginArray("reports");

@@ -36,7 +36,9 @@ void AddEstimateColumns(std::vector<std::string>* header, const std::string& nam
 // to two significant digits), never finer than `resolution` (> 0: the value
 // is known only to it, e.g. a histogram quantile; 0: exact). A u below
 // `resolution` is not resolved by the statistics: its cells stay empty and
-// "unresolved" is noted. Notes ("column:why") go to `flags`.
+// "unresolved" is noted. A value or an interval end beyond the statistics'
+// range (+infinity) leaves the cells it touches empty, noted
+// "beyond_statistics_range". Notes ("column:why") go to `flags`.
 void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
                    const UncertaintySettings& settings, const std::string& column,
                    std::vector<std::string>* flags);

@@ -405,6 +405,126 @@ void CheckPrecisionTargets(const Study& study) {
 
 }  // namespace
 
+namespace {
+
+// The node at `keys` below `tree` (nullptr when absent).
+const ConfigNode* NodeAt(const ConfigNode& tree, std::initializer_list<const char*> keys) {
+  const ConfigNode* node = &tree;
+  for (const char* key : keys) {
+    node = node && node->kind == ConfigNode::Kind::kMap ? node->Find(key) : nullptr;
+  }
+  return node;
+}
+
+// The most samples one run takes (study.samples, or study.precision.
+// max_samples, or allocation.search.verification_samples) against what the
+// statistics can count: histogram bins count in 32 bits and the panel
+// histograms see every hole of every sample. Checked up front, at the key,
+// before any run (a verification run of 1e12 samples failed only after the
+// allocation's search had run).
+void CheckSampleCapacity(const Study& study, const ConfigNode& tree) {
+  const std::int64_t holes = static_cast<std::int64_t>(study.cell.workpiece.drill_holes.size());
+  const auto check = [&](std::int64_t samples, const ConfigNode* node, const std::string& key) {
+    const SourceMark mark = node ? node->mark : NodeAt(tree, {"study"})->mark;
+    const std::string counted = std::to_string(samples) + " samples x " +
+                                std::to_string(holes) + " holes exceeds ";
+    if (samples * std::max<std::int64_t>(holes, 1) > std::int64_t{4294967295}) {
+      throw ConfigError(mark, key,
+                        counted + "the 2^32 - 1 values a histogram bin can count; split the run");
+    }
+    if (samples * holes > ExactMoments::kMaxCount) {
+      throw ConfigError(mark, key,
+                        counted + "the statistics' capacity of " +
+                            std::to_string(ExactMoments::kMaxCount) + " values");
+    }
+  };
+  if (study.precision.enabled()) {
+    check(study.precision.max_samples, NodeAt(tree, {"study", "precision", "max_samples"}),
+          "study.precision.max_samples");
+  } else {
+    check(study.samples, NodeAt(tree, {"study", "samples"}), "study.samples");
+  }
+  if (study.type == StudyType::kAllocation && study.allocation.verification_samples > 0) {
+    check(study.allocation.verification_samples,
+          NodeAt(tree, {"allocation", "search", "verification_samples"}),
+          "allocation.search.verification_samples");
+  }
+}
+
+// The drill holes the nominal robot cannot reach through the nominal
+// frames (the zero-error chain), with the reason of each; `reversed`
+// turns each hole's Tag frame half a turn about its X, reversing the
+// normal (Tag Z).
+std::vector<std::pair<std::size_t, std::string>> UnreachableHoles(const Study& study,
+                                                                  const InverseKinematics& ik,
+                                                                  bool reversed) {
+  const Pose t_T_f = study.cell.NominalToolFrame().inverse(Eigen::Isometry);
+  const Pose b_T_w = study.cell.w_T_b.inverse(Eigen::Isometry);
+  Pose reverse = Pose::Identity();
+  if (reversed) reverse.linear() = Vec3(1.0, -1.0, -1.0).asDiagonal();
+  std::vector<std::pair<std::size_t, std::string>> unreachable;
+  const std::vector<DrillHole>& holes = study.cell.workpiece.drill_holes;
+  for (std::size_t i = 0; i < holes.size(); ++i) {
+    const IkResult r = ik.SolveNominal(
+        b_T_w * study.cell.w_T_o * holes[i].o_T_h * reverse * t_T_f, study.cell.robot_home);
+    if (!r.ok()) unreachable.emplace_back(i, r.message);
+  }
+  return unreachable;
+}
+
+// Why most holes are out of reach: their normals reversed (CAD's outward
+// skin normals where the Tag Z points into the skin), when that brings
+// them into reach; else the frames that place the panel and the tool.
+std::string LikelyCause(const Study& study, const InverseKinematics& ik, std::size_t unreachable) {
+  const std::size_t holes = study.cell.workpiece.drill_holes.size();
+  const std::size_t reversed = holes - UnreachableHoles(study, ik, true).size();
+  if (reversed > holes - unreachable) {
+    return "with every normal reversed, " + std::to_string(reversed) + " of " +
+           std::to_string(holes) +
+           " would be: the normals look like CAD's outward skin normals, but a drill hole's "
+           "normal is its Tag Z, the drilling direction, pointing into the skin";
+  }
+  return "reversing the normals does not help either; check cell.robot_base, "
+         "cell.workpiece_placement, cell.ik_seed_deg and the end effector's tool frame";
+}
+
+// Holes the nominal cell cannot reach: a config mistake as a rule. One
+// or a few are warnings (they still run and are reported as unreachable);
+// most is one warning naming the likely cause; all is an error.
+void CheckReachability(const Study& study, const InverseKinematics& ik, const ConfigNode& tree,
+                       std::vector<StudyWarning>* warnings) {
+  const auto unreachable = UnreachableHoles(study, ik, false);
+  const std::vector<DrillHole>& holes = study.cell.workpiece.drill_holes;
+  if (unreachable.empty()) return;
+  const ConfigNode* list = NodeAt(tree, {"workpiece", "drill_holes"});
+  const auto mark_of = [&](std::size_t i) {
+    return list && i < list->items.size() ? list->items[i].mark : SourceMark{};
+  };
+  const std::string key = "workpiece.drill_holes";
+  if (2 * unreachable.size() <= holes.size()) {
+    for (const auto& [i, message] : unreachable) {
+      warnings->push_back({mark_of(i), key + "[" + std::to_string(i) + "]",
+                           "drill hole " + holes[i].id +
+                               " is not reachable by the nominal cell: " + message});
+    }
+    return;
+  }
+  const std::string first = holes[unreachable.front().first].id + ": " + unreachable.front().second;
+  const std::string cause = LikelyCause(study, ik, unreachable.size());
+  const SourceMark mark = list ? list->mark : SourceMark{};
+  if (unreachable.size() == holes.size()) {
+    throw ConfigError(mark, key,
+                      "no drill hole is reachable by the nominal cell (" + first + "); " + cause);
+  }
+  warnings->push_back({mark, key,
+                       std::to_string(unreachable.size()) + " of " +
+                           std::to_string(holes.size()) +
+                           " drill holes are not reachable by the nominal cell (first " + first +
+                           "); " + cause});
+}
+
+}  // namespace
+
 Study ReadStudy(const StudyTree& source) {
   Study study;
   study.file = source.path;
@@ -559,34 +679,9 @@ Study ReadStudy(const StudyTree& source) {
 
   const std::string problem = study.errors.Validate();
   if (!problem.empty()) throw InputError(path + ": errors." + problem);
-  const std::int64_t holes = static_cast<std::int64_t>(study.cell.workpiece.drill_holes.size());
-  const std::int64_t most_samples =
-      study.precision.enabled() ? study.precision.max_samples : study.samples;
-  // Histogram bins count in 32 bits and the panel histograms see every hole
-  // of every sample.
-  if (most_samples * std::max<std::int64_t>(holes, 1) > std::int64_t{4294967295}) {
-    throw InputError(path + ": study.samples: " + std::to_string(most_samples) + " samples x " +
-                     std::to_string(holes) + " holes exceeds the 2^32 - 1 values a histogram bin " +
-                     "can count; split the run");
-  }
-  if (most_samples * holes > ExactMoments::kMaxCount) {
-    throw InputError(path + ": study.samples: " + std::to_string(most_samples) + " samples x " +
-                     std::to_string(holes) + " holes exceeds the statistics' capacity of " +
-                     std::to_string(ExactMoments::kMaxCount) + " values");
-  }
-
-  // Holes the nominal cell cannot reach are worth a warning: a config
-  // mistake as a rule; they still run and are reported as unreachable.
-  const Pose t_T_f = study.cell.NominalToolFrame().inverse(Eigen::Isometry);
-  const Pose b_T_w = study.cell.w_T_b.inverse(Eigen::Isometry);
-  for (const DrillHole& hole : study.cell.workpiece.drill_holes) {
-    const IkResult r =
-        ik->SolveNominal(b_T_w * study.cell.w_T_o * hole.o_T_h * t_T_f, study.cell.robot_home);
-    if (!r.ok()) {
-      study.warnings.push_back("drill hole " + hole.id +
-                               " is not reachable by the nominal cell: " + r.message);
-    }
-  }
+  CheckSampleCapacity(study, source.tree);
+  study.warnings = PlausibilityWarnings(source.tree, study.cell.workpiece);
+  CheckReachability(study, *ik, source.tree, &study.warnings);
   return study;
 }
 

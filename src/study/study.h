@@ -13,6 +13,7 @@
 #include "simulation/error_model.h"
 #include "simulation/run_statistics.h"
 #include "study/layout_optimisation_settings.h"
+#include "study/plausibility.h"
 #include "study/precision.h"
 
 namespace posebudget {
@@ -153,9 +154,11 @@ struct Study {
   ScenarioSettings scenarios;
   AllocationSettings allocation;
 
-  // Holes the nominal robot cannot reach through the nominal frames (they
-  // are simulated and reported as unreachable).
-  std::vector<std::string> warnings;
+  // What validation found but let pass, at the value it is about: values
+  // outside the typical range of real cells (study/plausibility.h), holes
+  // the nominal robot cannot reach through the nominal frames (they are
+  // simulated and reported as unreachable). `--strict` makes them errors.
+  std::vector<StudyWarning> warnings;
 
   // Every value read, defaults filled in: the manifest's "resolved study".
   ConfigNode resolved;

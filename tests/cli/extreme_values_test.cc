@@ -1,8 +1,10 @@
-// Inputs that pass validation but are absurd (reference holes off by a
-// kilometre, every error source thousands of times its default) must not lose the
-// run at the end: every study type runs to the end, exits 0, writes reports
-// without a NaN or an inf, and its manifest says what fell outside the
-// statistics' range or diverged.
+// Absurd inputs: an error past what any cell has (reference holes off by a
+// kilometre) is refused at its key before any work; inputs that pass
+// validation but are extreme (every error source a hundred times its
+// figure, or at the largest accepted) must not lose the run at the end:
+// every study type runs to the end, exits 0, writes reports without a NaN
+// or an inf, and its manifest says what fell outside the statistics' range
+// or diverged.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -21,18 +23,32 @@ using testing::RunPosebudget;
 
 const std::string kSource = POSEBUDGET_SOURCE_DIR;
 
-// Every source at thousands of times its default (kilometre-scale robot
-// errors, 1000 K of temperature swing: the largest accepted).
-const char* const kHugeErrors = R"(errors:
+// Every source at 100 times its shop-floor figure (the issue's case:
+// decimetres of robot error, 200 K of temperature swing).
+const char* const kHundredfoldErrors = R"(errors:
   file: CONFIGS/errors/shop_floor.yaml
-  reference_holes: {position_mm: {max: 1500}}
-  tracker: {in_situ_sigma_mm: 100}
-  fitting: {gauge_form_mm: {max: 500}, end_face_form_mm: {max: 500}, hole_adapter_mm: {max: 500}}
-  ers_survey: {position_mm: {normal: 100}}
-  robot_kinematics: {a_mm: {normal: 6000}, d_mm: {normal: 6000}, alpha_deg: {normal: 400},
-                     theta_offset_deg: {normal: 400}, beta_deg: {normal: 400}}
-  robot_repeatability: {rp_mm: 800, orientation_deg: {normal: 20}}
-  flange_seats: {position_mm: {normal: 100}, reseat_mm: {normal: 30}}
+  reference_holes: {position_mm: {max: 15}}
+  tracker: {in_situ_sigma_mm: 1}
+  fitting: {gauge_form_mm: {max: 5}, end_face_form_mm: {max: 5}, hole_adapter_mm: {max: 5}}
+  ers_survey: {position_mm: {normal: 1}}
+  robot_kinematics: {a_mm: {normal: 60}, d_mm: {normal: 60}, alpha_deg: {normal: 4},
+                     theta_offset_deg: {normal: 4}, beta_deg: {normal: 4}}
+  robot_repeatability: {rp_mm: 8, orientation_deg: {normal: 0.2}}
+  flange_seats: {position_mm: {normal: 1}, reseat_mm: {normal: 0.3}}
+  temperature: {delta_k: {uniform: 200}}
+)";
+// Every source at the largest error accepted (io/input_limits.h: a metre,
+// half a turn, 1000 K).
+const char* const kLargestErrors = R"(errors:
+  file: CONFIGS/errors/shop_floor.yaml
+  reference_holes: {position_mm: {max: 1000}}
+  tracker: {in_situ_sigma_mm: 1000}
+  fitting: {gauge_form_mm: {max: 1000}, end_face_form_mm: {max: 1000}, hole_adapter_mm: {max: 1000}}
+  ers_survey: {position_mm: {normal: 1000}}
+  robot_kinematics: {a_mm: {normal: 1000}, d_mm: {normal: 1000}, alpha_deg: {normal: 180},
+                     theta_offset_deg: {normal: 180}, beta_deg: {normal: 180}}
+  robot_repeatability: {rp_mm: 1000, orientation_deg: {normal: 180}}
+  flange_seats: {position_mm: {normal: 1000}, reseat_mm: {normal: 1000}}
   temperature: {delta_k: {uniform: 1000}}
 )";
 const char* const kFarReferenceHoles = R"(errors:
@@ -89,41 +105,43 @@ class ExtremeValuesTest : public ::testing::Test {
   }
 };
 
-// Reference holes a kilometre off (the largest bound accepted): the run
-// ends, and what fell outside the statistics is counted, never a NaN. A
-// bound that is not physically representable (1e300 mm) is refused at
-// validation instead.
-TEST_F(ExtremeValuesTest, ReferenceHolesAKilometreOffRunToTheEnd) {
-  const auto [manifest, err] = RunToTheEnd(Study("baseline", kFarReferenceHoles, 8));
-  EXPECT_NE(manifest.find("\"values_beyond_range\""), std::string::npos) << manifest;
-  std::string far = kFarReferenceHoles;
-  far.replace(far.find("1e6"), 3, "1e300");
-  const auto refused = RunPosebudget("validate '" + Study("baseline", far, 8).string() + "'");
-  EXPECT_EQ(refused.exit_code, 2) << refused.err;
-  EXPECT_NE(refused.err.find("errors.reference_holes.position_mm.max"), std::string::npos)
-      << refused.err;
+// Reference holes a kilometre off (the issue's case: it ended the whole
+// run with "internal error: a non-finite number reached a report"): an
+// error past a metre calibrates no cell, and is refused at the key, before
+// any work, by `validate` and `run`.
+TEST_F(ExtremeValuesTest, ReferenceHolesAKilometreOffAreRefusedAtTheKey) {
+  const fs::path study = Study("baseline", kFarReferenceHoles, 40);
+  for (const std::string command : {"validate '", "run --quiet --out 'out' '"}) {
+    const auto refused = RunPosebudget(command + study.string() + "'", directory_.string());
+    EXPECT_EQ(refused.exit_code, 2) << refused.err;
+    EXPECT_NE(refused.err.find("baseline.yaml:16:40: errors.reference_holes.position_mm.max: "
+                               "expected a number in [0, 1000], got '1e6'"),
+              std::string::npos)
+        << refused.err;
+    EXPECT_FALSE(fs::exists(directory_ / "out"));
+  }
 }
 
-// Frame errors beyond 16 m: counted, reported in the manifest and on stderr.
-TEST_F(ExtremeValuesTest, HugeErrorsAreCountedBeyondTheRange) {
-  const auto [manifest, err] = RunToTheEnd(Study("baseline", kHugeErrors, 20));
-  const std::size_t beyond = manifest.find("\"values_beyond_range\": [\n");
-  ASSERT_NE(beyond, std::string::npos) << manifest;
-  EXPECT_NE(manifest.find("\"range_limit\": 16384", beyond), std::string::npos);
-  EXPECT_NE(err.find("values are beyond the statistics' range (16384 mm)"), std::string::npos)
-      << err;
+// Every source at 100 times its figure (the issue's other case), and at the
+// largest error accepted: the run ends, exit 0, what failed to calibrate
+// counted by step in the manifest, never a NaN. 40 samples: enough for
+// every quantile to have its interval (20 at least).
+TEST_F(ExtremeValuesTest, EverySourceAtAHundredTimesOrTheLargestRunsToTheEnd) {
+  RunToTheEnd(Study("baseline", kHundredfoldErrors, 40));
+  const std::string manifest = RunToTheEnd(Study("baseline", kLargestErrors, 40)).first;
+  EXPECT_NE(manifest.find("\"calibration_failures_by_step\": [\n"), std::string::npos) << manifest;
 }
 
-// The other study types, on the same absurd inputs: the paired differences
+// The other study types, on the same large inputs: the paired differences
 // of a layout without a drilled hole are unknown (empty), a sweep point of
-// a kilometre is a point with nothing drilled.
+// a metre is a point with little drilled.
 TEST_F(ExtremeValuesTest, EveryStudyTypeRunsToTheEnd) {
-  RunToTheEnd(Study("budget", kHugeErrors, 6));
+  RunToTheEnd(Study("budget", kHundredfoldErrors, 6));
   RunToTheEnd(Study(
-      "layouts", kHugeErrors, 6,
+      "layouts", kLargestErrors, 6,
       {{"leave_one_out: true", "leave_one_out: false"}, {"move_step_mm: 5", "move_step_mm: 0"}}));
   RunToTheEnd(Study("sweep", "errors: CONFIGS/errors/shop_floor.yaml\n", 6,
-                    {{"values: \\[.*\\]", "values: [0.1, 1e6]"},
+                    {{"values: \\[.*\\]", "values: [0.1, 1000]"},
                      {"tolerance: 0.002", "tolerance: 0.002\n    max_refinements: 1"}}));
 }
 

@@ -148,7 +148,7 @@ TEST_F(StudyInputsTest, DirectionsOfAnyFiniteLengthAreNormalisedAndHugePositions
   ExpectRejected(Study("\n  file: " + kConfigs +
                        "errors/shop_floor.yaml\n  reference_holes: {position_mm: {max: 1e300}}\n"),
                  {"study.yaml:11:40: errors.reference_holes.position_mm.max: expected a number in "
-                  "[0, 1000000], got '1e300'"});
+                  "[0, 1000], got '1e300'"});
   ExpectRejected(Study("\n  file: " + kConfigs +
                        "errors/shop_floor.yaml\n  temperature: {frame_expansion_per_k: 1e300}\n"),
                  {"errors.temperature.frame_expansion_per_k: expected a number in [0, 0.001]"});
@@ -163,7 +163,7 @@ TEST_F(StudyInputsTest, EverySweptValueIsValidatedBeforeAnyPointRuns) {
   ExpectRejected(study, {"study.yaml:14:15: sweep.parameters[0]: the swept value 1e+300 of "
                          "'errors.reference_holes.position_mm.max' makes the study invalid: ",
                          "errors.reference_holes.position_mm.max: expected a number in [0, "
-                         "1000000], got '1e+300'"});
+                         "1000], got '1e+300'"});
   study.replace(study.find("1e300"), 5, "0.3");
   EXPECT_EQ(Validate(study).exit_code, 0);
 }

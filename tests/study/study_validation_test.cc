@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 
+#include "study/plausibility.h"
 #include "support/run_command.h"
 
 namespace posebudget {
@@ -98,7 +99,7 @@ TEST_F(StudyValidationTest, OutOfRangeValues) {
                                        "errors/shop_floor.yaml\n  reference_holes: {position_mm: "
                                        "{normal: -0.1}}\n"}}),
                  {"study.yaml:11:43: errors.reference_holes.position_mm.normal: expected a "
-                  "number in [0, 1000000], got '-0.1'"});
+                  "number in [0, 1000], got '-0.1'"});
   ExpectRejected(Study("", "spec: {position_mm: 0}\n"),
                  {"spec.position_mm: expected a number > 0, got '0'"});
 }
@@ -211,6 +212,180 @@ TEST_F(StudyValidationTest, SpecZonesAndPrecisionSections) {
                   "monte_carlo, budget, layouts and sweep studies; this study is scenarios"});
   ExpectRejected(Study("", "statistics: {confidence: 1.5}\n"),
                  {"statistics.confidence: expected a number in [0.5, 0.9999]"});
+}
+
+}  // namespace
+}  // namespace posebudget
+
+namespace posebudget {
+namespace {
+
+// Values no cell has pass validation with a warning at the value, giving
+// the typical range and the likely unit slip; --strict makes the same text
+// an error (exit 2) before any work, in `validate` and in `run`.
+TEST_F(StudyValidationTest, ImplausibleValuesWarnAndStrictRefusesThem) {
+  const fs::path tracker = directory_ / "tracker.yaml";
+  WriteWholeFile(tracker,
+                 "name: slipped\nsource: test\nnoise:\n  given_as: mpe\n"
+                 "  range: {constant_um: 10, per_m_um: 0.3}\n"
+                 "  transverse: {constant_um: 0.015, per_m_um: 6}\n");
+  const fs::path study = directory_ / "study.yaml";
+  WriteWholeFile(study, Study("", "spec: {position_mm: 200}\n",
+                              {{"errors", "errors:\n  file: " + kConfigs +
+                                              "errors/shop_floor.yaml\n"
+                                              "  robot_repeatability: {rp_mm: 80}\n"},
+                               {"tracker", "tracker: " + tracker.string() + "\n"}}));
+  const std::vector<std::string> expected = {
+      "study.yaml:11:32: %: errors.robot_repeatability.rp_mm: 80 mm is above the typical range "
+      "0.005 to 1 mm (ISO 9283 RP of industrial robots; KR 500: 0.08 mm); did you mean 0.08 mm "
+      "(a value in um written as mm)?",
+      "study.yaml:12:21: %: spec.position_mm: 200 mm is above the typical range 0.02 to 5 mm "
+      "(hole position tolerances); did you mean 0.2 mm (a value in um written as mm)?",
+      "tracker.yaml:6:29: %: tracker.noise.transverse.constant_um: 0.015 um is below the "
+      "typical range 1 to 100 um (constant terms of laser tracker MPEs; AT500 class: 10 and "
+      "15 um); did you mean 15 um (a value in mm written as um)?"};
+  const auto with = [&](std::string text, const std::string& severity) {
+    return text.replace(text.find('%'), 1, severity);
+  };
+  const auto warned = RunPosebudget("validate " + study.string());
+  EXPECT_EQ(warned.exit_code, 0) << warned.err;
+  for (const std::string& text : expected) {
+    EXPECT_NE(warned.err.find(with(text, "warning") + "\n"), std::string::npos)
+        << with(text, "warning") << "\nnot in:\n"
+        << warned.err;
+  }
+  EXPECT_EQ(warned.err.find(": error: "), std::string::npos) << warned.err;
+  for (const std::string command : {"validate --strict ", "run --quiet --strict "}) {
+    const auto refused = RunPosebudget(command + study.string(), directory_.string());
+    EXPECT_EQ(refused.exit_code, 2) << command << refused.err;
+    for (const std::string& text : expected) {
+      EXPECT_NE(refused.err.find(with(text, "error") + "\n"), std::string::npos)
+          << command << with(text, "error") << "\nnot in:\n"
+          << refused.err;
+    }
+    EXPECT_EQ(refused.err.find("warning: "), std::string::npos) << refused.err;
+    EXPECT_FALSE(fs::exists(directory_ / "reports")) << "work was done before validation";
+  }
+}
+
+TEST_F(StudyValidationTest, APanelOfCentimetresWarnsWithTheLikelyUnit) {
+  const fs::path study = directory_ / "study.yaml";
+  WriteWholeFile(study,
+                 Study("", "",
+                       InlineWorkpiece(
+                           "    - {id: P1, position_mm: [-23.5, -15.5, 0], normal: [0, 0, 1]}\n"
+                           "    - {id: P2, position_mm: [23.5, -15.5, 0], normal: [0, 0, 1]}\n"
+                           "    - {id: P3, position_mm: [23.5, 15.5, 0], normal: [0, 0, 1]}\n"
+                           "    - {id: P4, position_mm: [-23.5, 15.5, 0], normal: [0, 0, 1]}\n")));
+  const auto result = RunPosebudget("validate " + study.string());
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("study.yaml:10:5: warning: workpiece: the holes span a panel of 47 x "
+                            "31 mm, below the typical 100 mm to 40 m of a drilled panel; did you "
+                            "mean 470 x 310 mm (coordinates in cm) or 1194 x 787.4 mm "
+                            "(coordinates in inches)?\n"),
+            std::string::npos)
+      << result.err;
+}
+
+// Every shipped study is free of warnings: it passes --strict, silently.
+TEST_F(StudyValidationTest, TheShippedStudiesPassStrict) {
+  for (const char* name : {"allocation", "baseline", "budget", "layout_optimisation", "layouts",
+                           "scenarios", "sweep"}) {
+    const auto result = RunPosebudget("validate --strict " + std::string(POSEBUDGET_SOURCE_DIR) +
+                                      "/studies/" + name + ".yaml");
+    EXPECT_EQ(result.exit_code, 0) << name << "\n" << result.err;
+    EXPECT_EQ(result.err, "") << name;
+  }
+}
+
+// Each row of the table has a range, a unit and what it is typical of, and
+// a suggested value (when a row gives one) lands inside the range for a
+// value just past the bound it slips over.
+TEST(PlausibleRanges, EveryRowIsARangeAndItsSlipsLeadBackIntoIt) {
+  for (const PlausibleRange& row : PlausibleRanges()) {
+    SCOPED_TRACE(row.path);
+    EXPECT_GT(row.low, 0.0);
+    EXPECT_LT(row.low, row.high);
+    EXPECT_STRNE(row.unit, "");
+    EXPECT_STRNE(row.typical, "");
+    if (row.below.factor != 0.0) {
+      const double suggested = row.low * 0.9 * row.below.factor;
+      EXPECT_GE(suggested, row.low);
+    }
+    if (row.above.factor != 0.0) {
+      const double suggested = row.high * 1.1 * row.above.factor;
+      EXPECT_LE(suggested, row.high);
+    }
+  }
+}
+
+// The drill-normal sign trap: a drill hole's normal is its Tag Z, into the
+// skin. Given CAD's outward normals, no hole is reachable: an error naming
+// the likely cause; when most are, a warning naming it.
+std::string FlippedHoles(int flipped) {
+  std::string text =
+      "workpiece:\n  name: three holes\n  reference_holes:\n"
+      "    - {id: P1, position_mm: [-400, -560, -68.6292], normal: [-0.3333, 0, 0.9428]}\n"
+      "    - {id: P2, position_mm: [400, -560, -68.6292], normal: [0.3333, 0, 0.9428]}\n"
+      "    - {id: P3, position_mm: [400, 560, -68.6292], normal: [0.3333, 0, 0.9428]}\n"
+      "  drill_holes:\n";
+  for (int i = 0; i < 3; ++i) {
+    text += "    - {id: H" + std::to_string(i + 1) + ", position_mm: [0, " +
+            std::to_string(100 * (i - 1)) + ", 0], normal: [0, 0, " +
+            (i < flipped ? "1" : "-1") + "], x_axis: [0, -1, 0]}\n";
+  }
+  return text;
+}
+
+TEST_F(StudyValidationTest, NoReachableHoleIsAnErrorNamingOutwardNormals) {
+  ExpectRejected(Study("", "", {{"workpiece", FlippedHoles(3)}}),
+                 {"study.yaml:14:5: workpiece.drill_holes: no drill hole is reachable by the "
+                  "nominal cell (H1: ",
+                  "); with every normal reversed, 3 of 3 would be: the normals look like CAD's "
+                  "outward skin normals, but a drill hole's normal is its Tag Z, the drilling "
+                  "direction, pointing into the skin"});
+}
+
+TEST_F(StudyValidationTest, MostHolesUnreachableIsAWarningNamingOutwardNormals) {
+  const fs::path study = directory_ / "study.yaml";
+  WriteWholeFile(study, Study("", "", {{"workpiece", FlippedHoles(2)}}));
+  const auto result = RunPosebudget("validate " + study.string());
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("study.yaml:14:5: warning: workpiece.drill_holes: 2 of 3 drill holes "
+                            "are not reachable by the nominal cell (first H1: "),
+            std::string::npos)
+      << result.err;
+  // Reversed, the two flipped holes come into reach and the third goes out.
+  EXPECT_NE(result.err.find("with every normal reversed, 2 of 3 would be: the normals look like "
+                            "CAD's outward skin normals"),
+            std::string::npos)
+      << result.err;
+  EXPECT_EQ(RunPosebudget("validate --strict " + study.string()).exit_code, 2);
+  // One of three is a warning at the hole itself.
+  WriteWholeFile(study, Study("", "", {{"workpiece", FlippedHoles(1)}}));
+  const auto one = RunPosebudget("validate " + study.string());
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.err.find("study.yaml:14:7: warning: workpiece.drill_holes[0]: drill hole H1 is "
+                         "not reachable by the nominal cell: "),
+            std::string::npos)
+      << one.err;
+}
+
+// Sample counts the statistics cannot hold are refused at the key, with its
+// file:line:column, before any work: study.samples, and an allocation's
+// verification_samples (before, refused only after the search had run).
+TEST_F(StudyValidationTest, SampleCountsPastTheCapacityNameTheirKey) {
+  std::string samples = Study();
+  samples.replace(samples.find("samples: 10"), 11, "samples: 9e15");
+  ExpectRejected(samples, {"study.yaml:3:12: study.samples: 9000000000000000 samples x 55 holes "
+                           "exceeds the 2^32 - 1 values a histogram bin can count"});
+  std::string allocation = testing::ShippedStudyText("allocation");
+  const std::string verification = "verification_samples: 8000";
+  ASSERT_NE(allocation.find(verification), std::string::npos);
+  allocation.replace(allocation.find(verification), verification.size(),
+                     "verification_samples: 1e12");
+  ExpectRejected(allocation, {"study.yaml:46:27: allocation.search.verification_samples: "
+                              "1000000000000 samples x 55 holes exceeds the 2^32 - 1 values"});
 }
 
 }  // namespace
