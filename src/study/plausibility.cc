@@ -37,12 +37,14 @@ std::vector<std::string> SplitPath(const std::string& path) {
   }
 }
 
-// A path segment matches a key equal to it; "*" matches any key, "*_deg"
-// any key ending in "_deg".
+// A path segment matches a key equal to it; a '*' in it stands for any
+// text ("*" any key, "*_deg" any key ending in "_deg").
 bool SegmentMatches(const std::string& segment, const std::string& key) {
-  if (segment.empty() || segment[0] != '*') return segment == key;
-  const std::size_t n = segment.size() - 1;
-  return key.size() >= n && key.compare(key.size() - n, n, segment, 1, n) == 0;
+  const std::size_t star = segment.find('*');
+  if (star == std::string::npos) return segment == key;
+  const std::size_t tail = segment.size() - star - 1;
+  return key.size() >= star + tail && key.compare(0, star, segment, 0, star) == 0 &&
+         key.compare(key.size() - tail, tail, segment, star + 1, tail) == 0;
 }
 
 using Visit = std::function<void(const ConfigNode&, const std::string&)>;
@@ -136,17 +138,12 @@ const std::vector<PlausibleRange>& PlausibleRanges() {
        "position tolerance of NC-drilled reference holes", kNoSlip, kUmAsMm},
       {"errors.tracker.in_situ_sigma_mm", 0.001, 0.5, "mm", "floor vibration, air turbulence",
        kNoSlip, kUmAsMm},
-      {"errors.fitting.gauge_form_mm", 0.001, 0.5, "mm", "form error of a gauge cylinder",
-       kNoSlip, kUmAsMm},
-      {"errors.fitting.end_face_form_mm", 0.001, 0.5, "mm", "form error of a gauge end face",
-       kNoSlip, kUmAsMm},
-      {"errors.fitting.hole_adapter_mm", 0.001, 0.5, "mm", "centring of a hole adapter", kNoSlip,
+      {"errors.fitting.*_mm", 0.001, 0.5, "mm",
+       "form errors of gauge cylinders and end faces, centring of hole adapters", kNoSlip,
        kUmAsMm},
       {"errors.ers_survey.position_mm", 0.001, 0.5, "mm", "survey of ERS points", kNoSlip,
        kUmAsMm},
-      {"errors.robot_kinematics.a_mm", 0.01, 5, "mm",
-       "DH length errors, calibrated 0.1 mm to uncalibrated 1 mm", kNoSlip, kUmAsMm},
-      {"errors.robot_kinematics.d_mm", 0.01, 5, "mm",
+      {"errors.robot_kinematics.*_mm", 0.01, 5, "mm",
        "DH length errors, calibrated 0.1 mm to uncalibrated 1 mm", kNoSlip, kUmAsMm},
       {"errors.robot_kinematics.*_deg", 1e-4, 0.5, "deg",
        "DH angle errors, calibrated 0.005 deg to uncalibrated 0.05 deg", kNoSlip, kArcAsDeg},
@@ -156,9 +153,8 @@ const std::vector<PlausibleRange>& PlausibleRanges() {
        "per-axis repeatability of industrial robots", kNoSlip, kUmAsMm},
       {"errors.robot_repeatability.orientation_deg", 1e-4, 0.1, "deg",
        "orientation repeatability of industrial robots", kNoSlip, kArcAsDeg},
-      {"errors.flange_seats.position_mm", 5e-4, 0.5, "mm", "machined SMR seats", kNoSlip,
-       kUmAsMm},
-      {"errors.flange_seats.reseat_mm", 5e-4, 0.5, "mm", "SMR re-seating", kNoSlip, kUmAsMm},
+      {"errors.flange_seats.*_mm", 5e-4, 0.5, "mm", "machined SMR seats and their re-seating",
+       kNoSlip, kUmAsMm},
       {"errors.temperature.delta_k", 0.1, 30, "K", "shop swing about the reference temperature",
        kNoSlip, kTemperature},
       {"errors.temperature.*_expansion_per_k", 1e-7, 3e-5, "1/K",
@@ -168,10 +164,7 @@ const std::vector<PlausibleRange>& PlausibleRanges() {
       {"tracker.noise.*.per_m_um", 0.05, 20, "um/m",
        "per-metre terms of laser tracker MPEs; AT500 class: 0.3 and 6 um/m", kMmPerMAsUmPerM,
        kNoSlip},
-      {"spec.position_mm", 0.02, 5, "mm", "hole position tolerances", kNoSlip, kUmAsMm},
-      {"spec.position_normal_mm", 0.02, 5, "mm", "hole position tolerances", kNoSlip, kUmAsMm},
-      {"spec.position_x_mm", 0.02, 5, "mm", "hole position tolerances", kNoSlip, kUmAsMm},
-      {"spec.position_y_mm", 0.02, 5, "mm", "hole position tolerances", kNoSlip, kUmAsMm},
+      {"spec.position*_mm", 0.02, 5, "mm", "hole position tolerances", kNoSlip, kUmAsMm},
       {"spec.normality_deg", 0.05, 5, "deg", "hole normality tolerances", kRadAsDeg, kNoSlip},
       {"spec.rotation_deg", 0.05, 10, "deg", "Tag frame rotation tolerances", kRadAsDeg,
        kNoSlip},
