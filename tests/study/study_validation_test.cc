@@ -2,6 +2,7 @@
 // status 2 before any work, naming the file, line, column and key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -386,6 +387,38 @@ TEST_F(StudyValidationTest, SampleCountsPastTheCapacityNameTheirKey) {
                      "verification_samples: 1e12");
   ExpectRejected(allocation, {"study.yaml:46:27: allocation.search.verification_samples: "
                               "1000000000000 samples x 55 holes exceeds the 2^32 - 1 values"});
+}
+
+}  // namespace
+}  // namespace posebudget
+
+namespace posebudget {
+namespace {
+
+// A scenario's override is checked like the study's own values, naming the
+// scenario; the study's own warnings are not repeated for each scenario.
+TEST_F(StudyValidationTest, AScenarioOverrideWarnsNamingTheScenario) {
+  std::string text = testing::ShippedStudyText("scenarios");
+  const std::string override = "errors: {temperature: {delta_k: {uniform: 0.5}}}";
+  ASSERT_NE(text.find(override), std::string::npos);
+  text.replace(text.find(override), override.size(),
+               "errors: {temperature: {delta_k: {uniform: 0.5}}, robot_repeatability: {rp_mm: "
+               "80}}\n    - name: wide_spec\n      override:\n        spec: {position_mm: 200}");
+  const fs::path study = directory_ / "study.yaml";
+  WriteWholeFile(study, text);
+  const auto result = RunPosebudget("validate " + study.string());
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find(": warning: errors.robot_repeatability.rp_mm: 80 mm is above the "
+                            "typical range"),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("(a value in um written as mm)? (scenario 'controlled_temperature')\n"),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("(scenario 'wide_spec')\n"), std::string::npos) << result.err;
+  // Each scenario's warnings once: two lines in all.
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 2) << result.err;
+  EXPECT_EQ(RunPosebudget("validate --strict " + study.string()).exit_code, 2);
 }
 
 }  // namespace
