@@ -5,6 +5,7 @@ target_sources(posebudget_core PRIVATE
   study_types.cc
   config/layout_optimisation_settings.cc
   config/piece_configs.cc
+  config/plausibility.cc
   config/precision_settings.cc
   config/robot_config.cc
   config/study.cc

@@ -13,6 +13,7 @@
 #include "simulation/error_model.h"
 #include "simulation/run_statistics.h"
 #include "study/config/layout_optimisation_settings.h"
+#include "study/config/plausibility.h"
 #include "study/config/precision_settings.h"
 #include "study/config/study_types.h"
 
@@ -144,9 +145,11 @@ struct Study {
   ScenarioSettings scenarios;
   AllocationSettings allocation;
 
-  // Holes the nominal robot cannot reach through the nominal frames (they
-  // are simulated and reported as unreachable).
-  std::vector<std::string> warnings;
+  // What validation found but let pass, at the value it is about: values
+  // outside the typical range of real cells (study/plausibility.h), holes
+  // the nominal robot cannot reach through the nominal frames (they are
+  // simulated and reported as unreachable). `--strict` makes them errors.
+  std::vector<StudyWarning> warnings;
 
   // Every value read, defaults filled in: the manifest's "resolved study".
   ConfigNode resolved;
