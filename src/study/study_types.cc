@@ -28,7 +28,7 @@ void ReadLayouts(const ConfigReader& r, Study* study) {
 void ReadSweep(const ConfigReader& r, Study* study) {
   ReadSweepSettings(r, study->source.tree, &study->sweep);
 }
-void CheckSweep(const Study& study) { CheckSweepValues(study.source, study.sweep); }
+void CheckSweep(Study* study) { CheckSweepValues(study->source, study->sweep); }
 void ReadLayoutOptimisationSection(const ConfigReader& r, Study* study) {
   ReadLayoutOptimisation(r, *study, &study->layout_optimisation);
 }
@@ -54,7 +54,7 @@ const StudyTypeEntry kStudyTypes[] = {
     {StudyType::kLayoutOptimisation, "layout_optimisation", "layout_optimisation",
      ReadLayoutOptimisationSection, nullptr, 1, false, {}, LayoutOptimisationSamples,
      RunLayoutOptimisationStudy},
-    {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, nullptr, 1, false, {},
+    {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, CheckScenarios, 1, false, {},
      ScenarioSamples, RunScenarioStudy},
     {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, nullptr, 1, false, {},
      AllocationSamples, RunAllocationStudy},

@@ -522,23 +522,6 @@ void CheckReachability(const Study& study, const InverseKinematics& ik, const Co
                            "); " + cause});
 }
 
-// A scenario's own values (its override, the pieces it swaps in) and its
-// reachability are warned about as the study's are, naming the scenario; a
-// warning the study itself gives is not repeated.
-void AddScenarioWarnings(Study* study) {
-  for (std::size_t i = 0; i < study->scenarios.variants.size(); ++i) {
-    for (StudyWarning warning : ReadScenarioStudy(*study, i).warnings) {
-      const std::string text = warning.Text("warning");
-      if (std::any_of(study->warnings.begin(), study->warnings.end(),
-                      [&](const StudyWarning& w) { return w.Text("warning") == text; })) {
-        continue;
-      }
-      warning.message += " (scenario '" + study->scenarios.variants[i].name + "')";
-      study->warnings.push_back(warning);
-    }
-  }
-}
-
 }  // namespace
 
 Study ReadStudy(const StudyTree& source) {
@@ -681,7 +664,6 @@ Study ReadStudy(const StudyTree& source) {
   CheckSampleCapacity(study, source.tree);
   study.warnings = PlausibilityWarnings(source.tree, study.cell.workpiece);
   CheckReachability(study, *ik, source.tree, &study.warnings);
-  if (study.type == StudyType::kScenarios) AddScenarioWarnings(&study);
   return study;
 }
 
@@ -706,7 +688,7 @@ Study LoadStudy(const std::string& path, const StudyOverrides& overrides) {
   Study study = ReadStudy(tree);
   // After the read, not inside it: the checks read the study's variants
   // again (ReadStudy on plain trees), which then never calls back here.
-  if (const auto check = StudyTypeOf(study.type).check) check(study);
+  if (const auto check = StudyTypeOf(study.type).check) check(&study);
   return study;
 }
 

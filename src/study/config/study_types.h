@@ -38,9 +38,10 @@ struct StudyTypeEntry {
   // Reads the type's section into `study` (everything before it is read).
   // Throws ConfigError naming the key.
   void (*read_settings)(const ConfigReader& section, Study* study);
-  // Checks the variants the type will run (sweep points: each read again as
-  // a plain study); LoadStudy runs it after ReadStudy. nullptr: none.
-  void (*check)(const Study& study);
+  // Checks the variants the type will run (sweep points, scenarios: each
+  // read again as a plain study) and adds their warnings; LoadStudy runs it
+  // after ReadStudy. nullptr: none.
+  void (*check)(Study* study);
   std::int64_t min_samples;  // of study.samples
   // study.precision: whether the type runs to a precision, and the figures
   // it can follow besides the panel statistics (see study/precision.h).

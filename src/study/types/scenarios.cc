@@ -1,5 +1,6 @@
 #include "study/types/scenarios.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -88,6 +89,24 @@ Study ReadScenarioStudy(const Study& study, std::size_t index) {
     throw InputError(std::string(e.what()) + " (scenario '" + variant.name + "')");
   }
 }
+
+// A scenario's own values (its override, the pieces it swaps in) and its
+// reachability are warned about as the study's are, naming the scenario; a
+// warning the study itself gives is not repeated.
+void CheckScenarios(Study* study) {
+  for (std::size_t i = 0; i < study->scenarios.variants.size(); ++i) {
+    for (StudyWarning warning : ReadScenarioStudy(*study, i).warnings) {
+      const std::string text = warning.Text("warning");
+      if (std::any_of(study->warnings.begin(), study->warnings.end(),
+                      [&](const StudyWarning& w) { return w.Text("warning") == text; })) {
+        continue;
+      }
+      warning.message += " (scenario '" + study->scenarios.variants[i].name + "')";
+      study->warnings.push_back(warning);
+    }
+  }
+}
+
 
 std::int64_t ScenarioSamples(const Study& study) {
   return static_cast<std::int64_t>(study.scenarios.variants.size()) * study.samples;

@@ -22,6 +22,10 @@ void ReadScenarioSettings(const ConfigReader& r, const Study& study, ScenarioSet
 // study.
 Study ReadScenarioStudy(const Study& study, std::size_t index);
 
+// The scenario type's check, after ReadStudy: each scenario read again,
+// its warnings added to the study's.
+void CheckScenarios(Study* study);
+
 std::int64_t ScenarioSamples(const Study& study);
 StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options);
 
