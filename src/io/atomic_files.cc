@@ -1,5 +1,6 @@
 #include "io/atomic_files.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc >= 2.28)
@@ -14,6 +15,7 @@
 #include <set>
 
 #include "io/input_error.h"
+#include "io/input_file.h"
 
 namespace posebudget {
 namespace {
@@ -32,14 +34,6 @@ constexpr const char* kOldTag = ".posebudget-old-";      // the old set (no RENA
 }
 
 std::string ReportFolder(const std::string& folder) { return "the report folder " + folder; }
-
-// A test hook: POSEBUDGET_FAULT_AT=<step> kills the process with SIGKILL at
-// that step of a commit, as a power cut or `kill -9` would
-// (tests/cli/report_folder_test.cc).
-void FaultPoint(const char* step) {
-  const char* at = std::getenv("POSEBUDGET_FAULT_AT");
-  if (at && std::strcmp(at, step) == 0) ::raise(SIGKILL);
-}
 
 // Temporaries of this process that are in use (a commit or a probe in
 // progress), so that the stale-temporary sweep never removes them.
@@ -97,6 +91,19 @@ fs::path TemporaryPath(const FolderPaths& paths, const char* tag) {
   return paths.parent / ("." + paths.name.substr(0, 64) + tag + std::to_string(::getpid()));
 }
 
+// Whether `digits`, the pid a temporary at `path` is named after, is that
+// of a process that no longer runs (or of an earlier process that had this
+// pid: this one, when the temporary is not one it is using).
+bool IsOfDeadProcess(const std::string& digits, const std::string& path) {
+  if (digits.empty() || digits.size() > 9 ||
+      digits.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  const pid_t pid = static_cast<pid_t>(std::stol(digits));
+  if (pid == ::getpid()) return !IsActive(path);
+  return ::kill(pid, 0) != 0 && errno == ESRCH;
+}
+
 // `.X.posebudget-tmp-<pid>` or `.X.posebudget-old-<pid>` of a process that
 // no longer runs (or of an earlier process that had this pid).
 bool IsStaleTemporary(const fs::path& path) {
@@ -105,14 +112,7 @@ bool IsStaleTemporary(const fs::path& path) {
   std::size_t tag = name.rfind(kStagingTag);
   if (tag == std::string::npos) tag = name.rfind(kOldTag);
   if (tag == std::string::npos) return false;
-  const std::string digits = name.substr(tag + std::strlen(kStagingTag));
-  if (digits.empty() || digits.size() > 9 ||
-      digits.find_first_not_of("0123456789") != std::string::npos) {
-    return false;
-  }
-  const pid_t pid = static_cast<pid_t>(std::stol(digits));
-  if (pid == ::getpid()) return !IsActive(path.string());
-  return ::kill(pid, 0) != 0 && errno == ESRCH;
+  return IsOfDeadProcess(name.substr(tag + std::strlen(kStagingTag)), path.string());
 }
 
 void RemoveStaleTemporaries(const fs::path& parent) {
@@ -136,8 +136,10 @@ void SyncDirectory(const fs::path& directory, const std::string& what) {
   if (result != 0 && error != EINVAL) FailErrno(what, error);
 }
 
-void WriteAndSync(const fs::path& path, const std::string& content, const std::string& what) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+// Writes `path` (relative to the open folder `directory`, or AT_FDCWD).
+void WriteAndSync(int directory, const fs::path& path, const std::string& content,
+                  const std::string& what) {
+  const int fd = ::openat(directory, path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) FailErrno(what, errno);
   std::size_t written = 0;
   while (written < content.size()) {
@@ -221,7 +223,7 @@ void AtomicDirectory::Commit() {
     MakeTemporaryFolder(temporary, what);
     for (auto& [name, content] : contents_) {
       if (name.empty() || name.find('/') != std::string::npos) Fail(what, "bad file name");
-      WriteAndSync(temporary / name, content.str(), what);
+      WriteAndSync(AT_FDCWD, temporary / name, content.str(), what);
     }
     SyncDirectory(temporary, what);
     FaultPoint("staged");
@@ -280,7 +282,7 @@ void ProbeDirectoryReplacement(const std::string& folder) {
   try {
     MakeTemporaryFolder(temporary, what);
     // One block, written and synced: a full disk or quota shows here.
-    WriteAndSync(temporary / "probe", std::string(4096, '\0'), what);
+    WriteAndSync(AT_FDCWD, temporary / "probe", std::string(4096, '\0'), what);
   } catch (...) {
     std::error_code ignored;
     fs::remove_all(temporary, ignored);
@@ -291,17 +293,70 @@ void ProbeDirectoryReplacement(const std::string& folder) {
   if (error) FailErrno(what, error.value());
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
-  const fs::path final_path(path);
-  const fs::path temporary = final_path.parent_path() / ("." + final_path.filename().string() +
-                                                         ".tmp-" + std::to_string(::getpid()));
+void FaultPoint(const char* step) {
+  const char* kill_at = std::getenv("POSEBUDGET_FAULT_AT");
+  if (kill_at && std::strcmp(kill_at, step) == 0) ::raise(SIGKILL);
+  const char* stop_at = std::getenv("POSEBUDGET_STOP_AT");
+  if (stop_at && std::strcmp(stop_at, step) == 0) ::raise(SIGSTOP);
+}
+
+HeldFolder::HeldFolder(std::string path) : path_(std::move(path)) {
+  fd_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) throw InputError(path_ + ": not a folder (" + std::strerror(errno) + ")");
+}
+
+HeldFolder::~HeldFolder() { ::close(fd_); }
+
+bool HeldFolder::IsRegularFile(const std::string& name) const {
+  struct stat s {};
+  return ::fstatat(fd_, name.c_str(), &s, 0) == 0 && S_ISREG(s.st_mode);
+}
+
+std::string HeldFolder::Read(const std::string& name) const {
+  std::string content, problem;
+  if (!ReadInputFileAt(fd_, name, &content, &problem)) {
+    throw InputError(path_ + "/" + name + ": " + problem);
+  }
+  return content;
+}
+
+void HeldFolder::WriteFileAtomically(const std::string& name, const std::string& content) const {
+  const std::string what = path_ + "/" + name;
+  const std::string prefix = "." + name + ".tmp-";
+  const std::string temporary = prefix + std::to_string(::getpid());
+  const ActiveTemporary in_use(path_ + "/" + temporary);
+  // Temporaries of this file left by processes that died (a killed report).
+  if (DIR* listing = ::fdopendir(::dup(fd_))) {
+    while (const dirent* entry = ::readdir(listing)) {
+      const std::string other = entry->d_name;
+      if (other.compare(0, prefix.size(), prefix) == 0 &&
+          IsOfDeadProcess(other.substr(prefix.size()), path_ + "/" + other)) {
+        ::unlinkat(fd_, other.c_str(), 0);  // best effort: the next write tries again
+      }
+    }
+    ::closedir(listing);
+  }
   try {
-    WriteAndSync(temporary, content, path);
-    if (::rename(temporary.c_str(), final_path.c_str()) != 0) FailErrno(path, errno);
+    WriteAndSync(fd_, temporary, content, what);
+    FaultPoint("file_staged");
+    // The name must still lead here, or the file would join another set.
+    struct stat held {}, named {};
+    if (::fstat(fd_, &held) != 0 || ::stat(path_.c_str(), &named) != 0 ||
+        held.st_dev != named.st_dev || held.st_ino != named.st_ino) {
+      Fail(what, "the folder was replaced while it was read (by a posebudget run?); nothing was "
+                 "written: run the command again");
+    }
+    if (::renameat(fd_, temporary.c_str(), fd_, name.c_str()) != 0) FailErrno(what, errno);
   } catch (...) {
-    ::unlink(temporary.c_str());
+    ::unlinkat(fd_, temporary.c_str(), 0);
     throw;
   }
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  const fs::path final_path(path);
+  const fs::path parent = final_path.parent_path().empty() ? "." : final_path.parent_path();
+  HeldFolder(parent.string()).WriteFileAtomically(final_path.filename().string(), content);
 }
 
 }  // namespace posebudget

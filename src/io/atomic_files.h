@@ -52,8 +52,46 @@ class AtomicDirectory {
 // no space left, a mount point).
 void ProbeDirectoryReplacement(const std::string& folder);
 
-// One file, replaced atomically: a temporary in the same folder, fsynced,
-// renamed over `path`. Throws EnvironmentError.
+// A folder held open, for a command that reads files from it and then
+// writes one into it (posebudget report: the CSVs in, report.html out).
+// Everything goes through the folder's descriptor, so the file written lands
+// in the very folder the others were read from even if a run swaps a new
+// set in under the same name meanwhile (AtomicDirectory); and the write is
+// refused when the name no longer leads to that folder, so the file never
+// joins another run's set.
+class HeldFolder {
+ public:
+  // InputError if `path` is not a folder.
+  explicit HeldFolder(std::string path);
+  HeldFolder(const HeldFolder&) = delete;
+  HeldFolder& operator=(const HeldFolder&) = delete;
+  ~HeldFolder();
+
+  const std::string& path() const { return path_; }
+  // Whether `name` is a regular file (symbolic links followed).
+  bool IsRegularFile(const std::string& name) const;
+  // The content of `name`, at most kMaxInputFileBytes (input_limits.h):
+  // InputError "<path>/<name>: <reason>" otherwise.
+  std::string Read(const std::string& name) const;
+  // Replaces `name` atomically: a temporary `.<name>.tmp-<pid>` (those
+  // left by processes that died are removed first), fsynced, renamed over
+  // it. EnvironmentError with the system's reason, or if the folder's name
+  // no longer leads to this folder (nothing is written then).
+  void WriteFileAtomically(const std::string& name, const std::string& content) const;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// One file, replaced atomically, as HeldFolder(parent).WriteFileAtomically.
+// Throws EnvironmentError.
 void WriteFileAtomically(const std::string& path, const std::string& content);
+
+// A test hook at a named step of a write: POSEBUDGET_FAULT_AT=<step> kills
+// the process there with SIGKILL, as a power cut or `kill -9` would;
+// POSEBUDGET_STOP_AT=<step> stops it (SIGSTOP) until it is continued, so
+// that a test can act at that instant without racing it.
+void FaultPoint(const char* step);
 
 }  // namespace posebudget

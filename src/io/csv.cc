@@ -69,6 +69,12 @@ void CsvWriter::EndRow() {
 
 std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   std::vector<CsvRow> rows;
+  ParseCsvRows(text, file, [&rows](CsvRow& row) { rows.push_back(std::move(row)); });
+  return rows;
+}
+
+void ParseCsvRows(const std::string& text, const std::string& file,
+                  const std::function<void(CsvRow&)>& on_row) {
   CsvRow row;
   std::string field;
   int line = 1;
@@ -83,7 +89,7 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   };
   auto end_row = [&] {
     end_field();
-    if (row_has_content) rows.push_back(row);
+    if (row_has_content) on_row(row);
     row = CsvRow();
     row_has_content = false;
   };
@@ -124,7 +130,6 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   }
   if (in_quotes) throw CsvError(file, row.line, "unterminated quoted field");
   end_row();
-  return rows;
 }
 
 std::vector<CsvRow> ReadCsvFile(const std::string& path) {

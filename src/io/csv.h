@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <ostream>
 #include <stdexcept>
@@ -51,6 +52,10 @@ class CsvError : public std::runtime_error {
 // Parses CSV text; blank lines are skipped. Throws CsvError (naming `file`
 // and the line) on an unterminated quote or text after a closing quote.
 std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file);
+// As ParseCsv, handing each row to `on_row` as it is read (which may move
+// from it), so that a large file is never held as a whole vector of rows.
+void ParseCsvRows(const std::string& text, const std::string& file,
+                  const std::function<void(CsvRow&)>& on_row);
 // Reads and parses a file (a leading UTF-8 byte-order mark is skipped);
 // throws CsvError, with the reason, if it cannot be read.
 std::vector<CsvRow> ReadCsvFile(const std::string& path);

@@ -37,16 +37,22 @@ std::string ErrnoText(int error) {
 }  // namespace
 
 bool ReadInputFile(const std::string& path, std::string* content, std::string* problem) {
+  return ReadInputFileAt(AT_FDCWD, path, content, problem);
+}
+
+bool ReadInputFileAt(int directory_fd, const std::string& path, std::string* content,
+                     std::string* problem) {
   content->clear();
   if (path.empty()) {
     *problem = "the file name is empty";
     return false;
   }
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::openat(directory_fd, path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     const int error = errno;
     struct stat link {};
-    if (error == ENOENT && ::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) {
+    if (error == ENOENT && ::fstatat(directory_fd, path.c_str(), &link, AT_SYMLINK_NOFOLLOW) == 0 &&
+        S_ISLNK(link.st_mode)) {
       *problem = "dangling symbolic link (its target does not exist)";
     } else {
       *problem = ErrnoText(error);

@@ -15,5 +15,9 @@ namespace posebudget {
 // denied", "larger than 64 MiB ..."). Character devices and pipes are read like files
 // (/dev/null is an empty file).
 bool ReadInputFile(const std::string& path, std::string* content, std::string* problem);
+// As ReadInputFile, `path` relative to the open folder `directory_fd`
+// (AT_FDCWD: the working folder).
+bool ReadInputFileAt(int directory_fd, const std::string& path, std::string* content,
+                     std::string* problem);
 
 }  // namespace posebudget

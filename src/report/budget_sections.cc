@@ -3,6 +3,7 @@
 // each metric's top source on the panel.
 #include <algorithm>
 
+#include "io/input_limits.h"
 #include "report/report_context.h"
 
 namespace posebudget {
@@ -10,7 +11,7 @@ namespace {
 
 const char* kContributorTemplate = R"json({
   "data": {"name": "budget.csv"},
-  "transform": [{"filter": {"and": [{"field": "metric", "equal": @METRIC@}, {"field": "scope", "equal": "panel"}]}}],
+  "transform": [{"filter": {"and": [{"field": "metric", "equal": "@METRIC@"}, {"field": "scope", "equal": "panel"}]}}],
   "spacing": 24,
   "hconcat": [
     {"width": 380, "height": {"step": 24},
@@ -47,21 +48,21 @@ const char* kContributorTemplate = R"json({
 
 const char* kHoleIndexTemplate = R"json({
   "data": {"name": "budget.csv"},
-  "width": @WIDTH@, "height": @HEIGHT@,
+  "width": "@WIDTH@", "height": "@HEIGHT@",
   "layer": [
     {"transform": [
-       {"filter": {"and": [{"field": "metric", "equal": @METRIC@}, {"field": "source", "equal": @SOURCE@},
+       {"filter": {"and": [{"field": "metric", "equal": "@METRIC@"}, {"field": "source", "equal": "@SOURCE@"},
                            {"not": {"field": "scope", "equal": "panel"}}]}},
        {"lookup": "scope", "from": {"data": {"name": "holes.csv"}, "key": "hole_id", "fields": ["x_mm", "y_mm"]}}
      ],
      "mark": {"type": "circle", "size": 150, "stroke": "#333", "strokeWidth": 0.6, "opacity": 1},
      "encoding": {
-       "x": {"field": "x_mm", "type": "quantitative", "title": "x in O (mm)", "scale": {"domain": @XDOMAIN@, "nice": false}},
-       "y": {"field": "y_mm", "type": "quantitative", "title": "y in O (mm)", "scale": {"domain": @YDOMAIN@, "nice": false}},
+       "x": {"field": "x_mm", "type": "quantitative", "title": "x in O (mm)", "scale": {"domain": "@XDOMAIN@", "nice": false}},
+       "y": {"field": "y_mm", "type": "quantitative", "title": "y in O (mm)", "scale": {"domain": "@YDOMAIN@", "nice": false}},
        "color": {"field": "st", "type": "quantitative", "title": "ST", "scale": {"scheme": "turbo"}},
        "tooltip": [{"field": "scope", "title": "hole"}, {"field": "st", "format": ".4f"}, {"field": "st_ci_lo", "format": ".4f"},
                    {"field": "st_ci_hi", "format": ".4f"}, {"field": "s1", "format": ".4f"}]}},
-    {"data": {"values": @REFS@},
+    {"data": {"values": "@REFS@"},
      "mark": {"type": "point", "shape": "triangle-up", "size": 260, "filled": true, "color": "#000"},
      "encoding": {"x": {"field": "x_mm", "type": "quantitative"}, "y": {"field": "y_mm", "type": "quantitative"},
                   "tooltip": [{"field": "id", "title": "reference hole"}]}}
@@ -89,7 +90,7 @@ std::vector<ReportSection> BudgetSections(const ReportContext& context) {
     }
   }
   const JsonValue refs = ReferenceHoleValues(
-      context.manifest().FindPath("resolved_study.workpiece.reference_holes"), "");
+      context, context.manifest().FindPath("resolved_study.workpiece.reference_holes"), "");
   ReportSection section;
   section.title = "Error budget: which source matters most";
   section.intro_html =
@@ -127,7 +128,7 @@ std::vector<ReportSection> BudgetSections(const ReportContext& context) {
         "Sources sorted by total index, largest first: tighten the top one first. Blue bar and "
         "dark line: ST and its CI; orange dot and line: S1 and its CI. Right: the linear "
         "variance share and its running sum (Pareto).";
-    chart.spec = SpecFromTemplate(kContributorTemplate, {{"METRIC", JsonQuote(metric)}});
+    chart.spec = SpecFromTemplate(kContributorTemplate, {{"METRIC", metric}});
     chart.datasets = {"budget.csv"};
     section.charts.push_back(std::move(chart));
 
@@ -135,7 +136,8 @@ std::vector<ReportSection> BudgetSections(const ReportContext& context) {
     Extent extent;
     const std::size_t x = holes->RequireColumn("x_mm"), y = holes->RequireColumn("y_mm");
     for (std::size_t r = 0; r < holes->row_count(); ++r) {
-      extent.Add(holes->Number(r, x), holes->Number(r, y));
+      extent.Add(holes->BoundedNumber(r, x, kMaxLengthMm, "mm"),
+                 holes->BoundedNumber(r, y, kMaxLengthMm, "mm"));
     }
     for (const JsonValue& ref : refs.items()) {
       extent.Add(ref.Find("x_mm")->number(), ref.Find("y_mm")->number());
@@ -145,24 +147,21 @@ std::vector<ReportSection> BudgetSections(const ReportContext& context) {
     const auto [width, height] =
         EqualAspectSize(extent.x_max - extent.x_min + 2 * margin,
                         extent.y_max - extent.y_min + 2 * margin, 420, 520);
-    JsonValue xd = JsonValue::MakeArray(), yd = JsonValue::MakeArray();
-    xd.Push(extent.x_min - margin);
-    xd.Push(extent.x_max + margin);
-    yd.Push(extent.y_min - margin);
-    yd.Push(extent.y_max + margin);
     ChartBlock map;
     map.title = "Per-hole ST of " + source + " for " + metric;
     map.how_to_read_html =
         "The total index of the metric's top source at each drill hole (design position in O); "
         "black triangles are the reference holes. Where the colour is high this source decides "
         "the hole.";
-    map.spec = SpecFromTemplate(kHoleIndexTemplate, {{"METRIC", JsonQuote(metric)},
-                                                     {"SOURCE", JsonQuote(source)},
-                                                     {"WIDTH", std::to_string(width)},
-                                                     {"HEIGHT", std::to_string(height)},
-                                                     {"XDOMAIN", xd.Serialize()},
-                                                     {"YDOMAIN", yd.Serialize()},
-                                                     {"REFS", refs.Serialize()}});
+    map.spec = SpecFromTemplate(
+        kHoleIndexTemplate,
+        {{"METRIC", metric},
+         {"SOURCE", source},
+         {"WIDTH", width},
+         {"HEIGHT", height},
+         {"XDOMAIN", JsonArray({extent.x_min - margin, extent.x_max + margin})},
+         {"YDOMAIN", JsonArray({extent.y_min - margin, extent.y_max + margin})},
+         {"REFS", refs}});
     map.datasets = {"budget.csv", "holes.csv"};
     maps.charts.push_back(std::move(map));
   }

@@ -2,6 +2,7 @@
 // per layout with its reference holes, and leave-one-out bars.
 #include <algorithm>
 
+#include "io/input_error.h"
 #include "report/report_context.h"
 
 namespace posebudget {
@@ -79,6 +80,11 @@ std::vector<ReportSection> LayoutSections(const ReportContext& context) {
       metrics.push_back(layouts.Cell(r, metric_c));
     }
   }
+  if (names.empty()) {
+    throw InputError(layouts.name() +
+                     ":1: no rows, only the header: a layouts report lists at least its "
+                     "baseline layout (cut short or edited by hand?)");
+  }
   // Headline: the best layout for each metric (lowest paired p95 difference).
   for (const std::string& metric : metrics) {
     std::optional<std::size_t> best;
@@ -137,7 +143,7 @@ std::vector<ReportSection> LayoutSections(const ReportContext& context) {
         }
       }
       section.charts.push_back(PanelMapChart(context, "layout_holes.csv", name,
-                                             ReferenceHoleValues(refs, name),
+                                             ReferenceHoleValues(context, refs, name),
                                              "Panel map, layout " + name));
     }
   }

@@ -2,9 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
 #include <cstdio>
+#include <regex>
+#include <set>
+#include <stdexcept>
 
 #include "io/input_error.h"
+#include "io/input_limits.h"
 #include "io/number_format.h"
 
 namespace posebudget {
@@ -61,19 +66,106 @@ SectionBuilder FindSectionBuilder(const std::string& study_type) {
   return it == kBuilders.end() ? nullptr : it->second;
 }
 
-JsonValue SpecFromTemplate(const std::string& json_template,
-                           const std::vector<std::pair<std::string, std::string>>& values) {
-  std::string text = json_template;
-  for (const auto& [key, value] : values) {
-    const std::string token = "@" + key + "@";
-    for (std::size_t at = text.find(token); at != std::string::npos;
-         at = text.find(token, at + value.size())) {
-      text.replace(at, token.size(), value);
+namespace {
+
+// "@KEY@" -> KEY, "@...KEY@" -> KEY with `spread`; anything else: "".
+std::string Placeholder(const std::string& text, bool* spread) {
+  *spread = false;
+  if (text.size() < 3 || text.front() != '@' || text.back() != '@') return "";
+  std::string key = text.substr(1, text.size() - 2);
+  if (key.compare(0, 3, "...") == 0) {
+    *spread = true;
+    key.erase(0, 3);
+  }
+  for (const char c : key) {
+    if (!(std::isupper(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) ||
+          c == '_')) {
+      return "";
     }
   }
+  return key;
+}
+
+JsonValue Substitute(const JsonValue& node, const SpecValues& values, std::set<std::string>* used) {
+  auto value_of = [&](const std::string& key) -> const JsonValue& {
+    const auto it = values.find(key);
+    if (it == values.end()) throw std::logic_error("chart template: no value for @" + key + "@");
+    used->insert(key);
+    return it->second;
+  };
+  bool spread = false;
+  if (node.is_string()) {
+    const std::string key = Placeholder(node.string(), &spread);
+    if (key.empty()) {
+      // A placeholder inside a longer text would be text substitution.
+      static const std::regex kInside("@(\\.\\.\\.)?[A-Z0-9_]+@");
+      if (std::regex_search(node.string(), kInside)) {
+        throw std::logic_error("chart template: a placeholder inside a text: " + node.string());
+      }
+      return node;
+    }
+    if (spread) throw std::logic_error("chart template: @..." + key + "@ outside an array");
+    return value_of(key);
+  }
+  if (node.is_array()) {
+    JsonValue out = JsonValue::MakeArray();
+    for (const JsonValue& item : node.items()) {
+      const std::string key = item.is_string() ? Placeholder(item.string(), &spread) : "";
+      if (key.empty() || !spread) {
+        out.Push(Substitute(item, values, used));
+        continue;
+      }
+      const JsonValue& elements = value_of(key);
+      if (!elements.is_array()) {
+        throw std::logic_error("chart template: @..." + key + "@ needs an array");
+      }
+      for (const JsonValue& element : elements.items()) out.Push(element);
+    }
+    return out;
+  }
+  if (node.is_object()) {
+    JsonValue out = JsonValue::MakeObject();
+    for (std::size_t i = 0; i < node.keys().size(); ++i) {
+      out.Set(node.keys()[i], Substitute(node.items()[i], values, used));
+    }
+    return out;
+  }
+  return node;
+}
+
+}  // namespace
+
+JsonValue SpecFromTemplate(const char* json_template, const SpecValues& values) {
   // A template error is a bug in posebudget, not bad input: let JsonError
   // (a runtime_error) surface as an internal error.
-  return ParseJson(text, "built-in chart template");
+  const JsonValue parsed = ParseJson(json_template, "built-in chart template");
+  std::set<std::string> used;
+  JsonValue spec = Substitute(parsed, values, &used);
+  for (const auto& entry : values) {
+    if (!used.count(entry.first)) {
+      throw std::logic_error("chart template: @" + entry.first + "@ given but not used");
+    }
+  }
+  return spec;
+}
+
+JsonValue JsonArray(std::initializer_list<JsonValue> items) {
+  JsonValue array = JsonValue::MakeArray();
+  for (const JsonValue& item : items) array.Push(item);
+  return array;
+}
+
+std::string VegaString(const std::string& text) {
+  // A JSON string literal is a JavaScript one, but for U+2028 and U+2029,
+  // which JavaScript before ES2019 ends lines at: escaped.
+  std::string quoted = JsonQuote(text);
+  for (const auto& [raw, escaped] : {std::pair<const char*, const char*>{"\xe2\x80\xa8", "\\u2028"},
+                                     std::pair<const char*, const char*>{"\xe2\x80\xa9", "\\u2029"}}) {
+    for (std::size_t at = quoted.find(raw); at != std::string::npos; at = quoted.find(raw, at)) {
+      quoted.replace(at, 3, escaped);
+    }
+  }
+  return quoted;
 }
 
 std::string HtmlEscape(const std::string& text) {
@@ -130,7 +222,8 @@ std::string WithUncertainty(const CsvTable& table, std::size_t row, const std::s
   return out;
 }
 
-JsonValue ReferenceHoleValues(const JsonValue* holes, const std::string& layout) {
+JsonValue ReferenceHoleValues(const ReportContext& context, const JsonValue* holes,
+                              const std::string& layout) {
   JsonValue values = JsonValue::MakeArray();
   if (!holes || !holes->is_array()) return values;
   for (const JsonValue& hole : holes->items()) {
@@ -140,8 +233,16 @@ JsonValue ReferenceHoleValues(const JsonValue* holes, const std::string& layout)
         !p->items()[1].is_number()) {
       continue;
     }
+    const std::string name = id && id->is_string() ? id->string() : std::string("?");
+    for (const JsonValue& coordinate : {p->items()[0], p->items()[1]}) {
+      if (std::abs(coordinate.number()) > kMaxLengthMm) {
+        throw InputError(context.folder() + "/manifest.json: reference hole " + name +
+                         ": position_mm " + coordinate.number_text() + " lies beyond +-" +
+                         FormatNumber(kMaxLengthMm) + " mm, the most any input may give");
+      }
+    }
     JsonValue v = JsonValue::MakeObject();
-    v.Set("id", id && id->is_string() ? id->string() : std::string("?"));
+    v.Set("id", name);
     v.Set("x_mm", p->items()[0]);
     v.Set("y_mm", p->items()[1]);
     v.Set("layout", layout);

@@ -5,6 +5,7 @@
 // data and the chart library.
 #pragma once
 
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -95,10 +96,22 @@ ReportSection RunSection(const ReportContext& context, const std::string& title)
 ChartBlock PanelMapChart(const ReportContext& context, const std::string& dataset,
                          const std::string& layout, const JsonValue& reference_holes,
                          const std::string& title);
-// A Vega-Lite spec from a JSON template, with each "@KEY@" replaced by the
-// given JSON text (use JsonQuote for strings, FormatNumber for numbers).
-JsonValue SpecFromTemplate(const std::string& json_template,
-                           const std::vector<std::pair<std::string, std::string>>& values = {});
+// The values of a chart template's placeholders, by key.
+using SpecValues = std::map<std::string, JsonValue>;
+// A Vega-Lite spec built as a JSON value from a fixed JSON text: the text
+// is parsed as it stands (it is never edited as text), then every string
+// "@KEY@" in it is replaced by the value given for KEY, and every array
+// element "@...KEY@" by the elements of the array given for KEY (none for
+// an optional layer left out). So a name from a report file is always a
+// JSON string, whatever characters it holds. A placeholder without a
+// value, a value no placeholder takes, or a placeholder inside a longer
+// text is a bug in posebudget (std::logic_error).
+JsonValue SpecFromTemplate(const char* json_template, const SpecValues& values = {});
+// A JSON array of `items`.
+JsonValue JsonArray(std::initializer_list<JsonValue> items);
+// `text` as a string literal of Vega's expression language (for a
+// "calculate" or "filter" expression built in code).
+std::string VegaString(const std::string& text);
 // HTML-escaped text.
 std::string HtmlEscape(const std::string& text);
 // A number with `decimals` decimals, for the text of the page.
@@ -110,8 +123,10 @@ std::string ValueSpan(double value, int decimals);
 std::string WithUncertainty(const CsvTable& table, std::size_t row, const std::string& column,
                             int decimals, const std::string& unit);
 // The reference holes of a variant list entry or of the workpiece, as
-// Vega-Lite inline values [{id, x_mm, y_mm, layout}].
-JsonValue ReferenceHoleValues(const JsonValue* holes, const std::string& layout);
+// Vega-Lite inline values [{id, x_mm, y_mm, layout}]. InputError (naming
+// the manifest) for a coordinate beyond kMaxLengthMm, as no study can give.
+JsonValue ReferenceHoleValues(const ReportContext& context, const JsonValue* holes,
+                              const std::string& layout);
 // Plot size with equal scales on x and y for points spanning the ranges.
 std::pair<int, int> EqualAspectSize(double x_span, double y_span, int max_width, int max_height);
 // The bounding box (x_min, x_max, y_min, y_max) of x_mm / y_mm of a table

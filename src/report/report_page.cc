@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -257,12 +258,12 @@ std::string BuildReportHtml(const ReportFiles& files, const std::string& folder)
   const SectionBuilder builder = FindSectionBuilder(type);
   std::vector<ReportSection> sections = builder ? builder(context) : GenericSections(context);
 
-  // Data: every CSV, as rows keyed by its header.
-  JsonValue data = JsonValue::MakeObject();
-  for (const auto& [name, content] : files) {
-    if (name.size() >= 4 && name.compare(name.size() - 4, 4, ".csv") == 0) {
-      data.Set(name, context.Table(name)->ToJson());
-    }
+  // Data: every CSV, as rows keyed by its header, written straight from
+  // the cells (a JSON value per cell would hold some 30 times the file).
+  std::set<std::string> csvs;
+  for (const auto& entry : files) {
+    const std::string& file = entry.first;
+    if (file.size() >= 4 && file.compare(file.size() - 4, 4, ".csv") == 0) csvs.insert(file);
   }
 
   const std::string name = Text(manifest.Find("study_name"));
@@ -328,7 +329,7 @@ std::string BuildReportHtml(const ReportFiles& files, const std::string& folder)
       entry.Set("id", id);
       JsonValue datasets = JsonValue::MakeArray();
       for (const std::string& d : chart.datasets) {
-        if (!data.Find(d))
+        if (!csvs.count(d))
           throw std::logic_error("chart " + chart.title + " reads " + d + ", absent");
         datasets.Push(d);
       }
@@ -340,8 +341,13 @@ std::string BuildReportHtml(const ReportFiles& files, const std::string& folder)
     html += "</section>\n";
   }
   html += "</main>\n";
-  html +=
-      "<script type=\"application/json\" id=\"report-data\">" + data.Serialize() + "</script>\n";
+  html += "<script type=\"application/json\" id=\"report-data\">{";
+  for (const std::string& csv : csvs) {
+    if (csv != *csvs.begin()) html += ',';
+    html += JsonQuote(csv) + ":";
+    context.Table(csv)->AppendJson(html);
+  }
+  html += "}</script>\n";
   html += "<script type=\"application/json\" id=\"report-charts\">" + charts.Serialize() +
           "</script>\n";
   for (int i = 0; i < kEmbeddedFileCount; ++i) {
@@ -353,25 +359,15 @@ std::string BuildReportHtml(const ReportFiles& files, const std::string& folder)
   return html;
 }
 
-ReportFiles ReadReportFolder(const std::string& directory) {
-  namespace fs = std::filesystem;
-  std::error_code error;
-  if (!fs::is_directory(directory, error)) {
-    throw InputError(directory + ": not a folder");
-  }
-  auto read = [&](const std::string& name) {
-    const std::string path = directory + "/" + name;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot be read");
-    std::ostringstream content;
-    content << in.rdbuf();
-    return content.str();
-  };
+namespace {
+
+ReportFiles ReadHeldFolder(const HeldFolder& folder) {
+  const std::string& directory = folder.path();
   ReportFiles files;
-  if (!fs::is_regular_file(directory + "/manifest.json", error)) {
+  if (!folder.IsRegularFile("manifest.json")) {
     throw InputError(directory + " is not a posebudget report folder: it has no manifest.json");
   }
-  files["manifest.json"] = read("manifest.json");
+  files["manifest.json"] = folder.Read("manifest.json");
   JsonValue manifest;
   try {
     manifest = ParseJson(files["manifest.json"], directory + "/manifest.json");
@@ -392,20 +388,30 @@ ReportFiles ReadReportFolder(const std::string& directory) {
     }
     const std::string& name = report.string();
     if (name == "report.html" || name == "manifest.json") continue;
-    if (!fs::is_regular_file(directory + "/" + name, error)) {
+    if (!folder.IsRegularFile(name)) {
       throw InputError(directory + "/" + name + ": listed in manifest.json but missing");
     }
-    files[name] = read(name);
+    files[name] = folder.Read(name);
   }
   return files;
 }
 
+}  // namespace
+
+ReportFiles ReadReportFolder(const std::string& directory) {
+  return ReadHeldFolder(HeldFolder(directory));
+}
+
 std::string WriteReportHtml(const std::string& directory) {
-  const ReportFiles files = ReadReportFolder(directory);
+  // The folder is held open from the first read to the write, so that the
+  // page joins the set it was built from, or none (a run may swap a new set
+  // in meanwhile; see HeldFolder).
+  const HeldFolder folder(directory);
+  const ReportFiles files = ReadHeldFolder(folder);
+  FaultPoint("report_read");
   const std::string html = BuildReportHtml(files, directory);
-  const std::string path = directory + "/report.html";
-  WriteFileAtomically(path, html);
-  return path;
+  folder.WriteFileAtomically("report.html", html);
+  return directory + "/report.html";
 }
 
 }  // namespace posebudget

@@ -17,13 +17,17 @@ namespace posebudget {
 // needed column or number is wrong (naming file and line).
 std::string BuildReportHtml(const ReportFiles& files, const std::string& folder);
 
-// Reads manifest.json and every report it lists (report.html excepted).
-// Throws InputError if `directory` is not a report folder or a listed file
-// is missing or unreadable.
+// Reads manifest.json and every report it lists (report.html excepted),
+// each at most kMaxInputFileBytes (io/input_limits.h). Throws InputError if
+// `directory` is not a report folder or a listed file is missing,
+// unreadable or larger.
 ReportFiles ReadReportFolder(const std::string& directory);
 
 // `posebudget report DIR`: reads the folder, builds the page and writes
-// DIR/report.html atomically (nothing is written on error). Returns its path.
+// DIR/report.html atomically (nothing is written on error), into the folder
+// the files were read from: if a run replaces the folder meanwhile, the
+// page is not written (EnvironmentError) and never joins the new set.
+// Returns its path.
 std::string WriteReportHtml(const std::string& directory);
 
 }  // namespace posebudget

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/input_limits.h"
 #include "io/number_format.h"
 #include "report/report_context.h"
 
@@ -24,10 +25,10 @@ const char* MetricMeaning(const std::string& metric) {
 const char* kHistogramTemplate = R"json({
   "data": {"name": "histograms.csv"},
   "transform": [
-    {"filter": {"field": "metric", "equal": @METRIC@}},
+    {"filter": {"field": "metric", "equal": "@METRIC@"}},
     {"joinaggregate": [{"op": "sum", "field": "count", "as": "n"}], "groupby": ["stage"]},
     {"calculate": "100 * datum.count / datum.n", "as": "share_pct"},
-    {"calculate": "@HAS_LIMIT@ ? (datum.bin_lo >= @LIMIT@ ? 'beyond the limit' : (datum.bin_hi > @LIMIT@ ? 'bin holds the limit' : 'within the limit')) : 'no limit set'", "as": "against_limit"}
+    {"calculate": "@AGAINST_LIMIT@", "as": "against_limit"}
   ],
   "facet": {"row": {"field": "stage", "type": "nominal", "sort": ["open_loop", "apparent", "compensated"],
                      "title": null, "header": {"labelAngle": 0, "labelAlign": "left", "labelFontWeight": "bold"}}},
@@ -36,7 +37,7 @@ const char* kHistogramTemplate = R"json({
     "layer": [
       {"mark": {"type": "rect", "tooltip": true},
        "encoding": {
-         "x": {"field": "bin_lo", "type": "quantitative", "title": @XTITLE@},
+         "x": {"field": "bin_lo", "type": "quantitative", "title": "@XTITLE@"},
          "x2": {"field": "bin_hi"},
          "y": {"field": "share_pct", "type": "quantitative", "title": "% of values"},
          "y2": {"datum": 0},
@@ -44,16 +45,16 @@ const char* kHistogramTemplate = R"json({
                    "scale": {"domain": ["within the limit", "bin holds the limit", "beyond the limit", "no limit set"],
                              "range": ["#4c78a8", "#f2a93b", "#d62728", "#4c78a8"]}},
          "tooltip": [{"field": "stage"}, {"field": "bin_lo", "title": "from"}, {"field": "bin_hi", "title": "to"},
-                     {"field": "count"}, {"field": "share_pct", "title": "%", "format": ".3f"}]}}
-      @LIMIT_LAYER@
+                     {"field": "count"}, {"field": "share_pct", "title": "%", "format": ".3f"}]}},
+      "@...LIMIT_LAYER@"
     ]
   },
   "resolve": {"scale": {"x": "independent", "y": "independent"}}
 })json";
 
-const char* kLimitLayer = R"json(,
+const char* kLimitLayer = R"json(
       {"mark": {"type": "rule", "color": "#d62728", "strokeDash": [5, 3], "strokeWidth": 2},
-       "encoding": {"x": {"datum": @LIMIT@}}})json";
+       "encoding": {"x": {"datum": "@LIMIT@"}}})json";
 
 ChartBlock HistogramChart(const ReportContext& context, const std::string& metric,
                           const std::string& unit) {
@@ -83,36 +84,41 @@ ChartBlock HistogramChart(const ReportContext& context, const std::string& metri
   } else {
     chart.how_to_read_html += "; this metric has no spec limit.";
   }
+  // Vega's expression: the limit goes in as a number.
   const std::string limit_text = limit ? FormatNumber(*limit) : "0";
-  chart.spec =
-      SpecFromTemplate(kHistogramTemplate, {{"LIMIT_LAYER", limit ? kLimitLayer : ""},
-                                            {"METRIC", JsonQuote(metric)},
-                                            {"HAS_LIMIT", limit ? "true" : "false"},
-                                            {"LIMIT", limit_text},
-                                            {"XTITLE", JsonQuote(metric + " (" + unit + ")")}});
+  const std::string against_limit =
+      std::string(limit ? "true" : "false") + " ? (datum.bin_lo >= " + limit_text +
+      " ? 'beyond the limit' : (datum.bin_hi > " + limit_text +
+      " ? 'bin holds the limit' : 'within the limit')) : 'no limit set'";
+  JsonValue limit_layer = JsonValue::MakeArray();
+  if (limit) limit_layer.Push(SpecFromTemplate(kLimitLayer, {{"LIMIT", *limit}}));
+  chart.spec = SpecFromTemplate(kHistogramTemplate, {{"LIMIT_LAYER", limit_layer},
+                                                     {"METRIC", metric},
+                                                     {"AGAINST_LIMIT", against_limit},
+                                                     {"XTITLE", metric + " (" + unit + ")"}});
   chart.datasets = {"histograms.csv"};
   return chart;
 }
 
 const char* kPanelMapTemplate = R"json({
-  "params": [{"name": "colour_by", "value": @DEFAULT@,
-              "bind": {"input": "select", "options": @OPTIONS@, "name": "Colour by: "}}],
-  "width": @WIDTH@, "height": @HEIGHT@,
+  "params": [{"name": "colour_by", "value": "@DEFAULT@",
+              "bind": {"input": "select", "options": "@OPTIONS@", "name": "Colour by: "}}],
+  "width": "@WIDTH@", "height": "@HEIGHT@",
   "layer": [
-    {"data": {"name": @DATASET@},
-     "transform": [@FILTER@ {"calculate": "datum[colour_by]", "as": "value"}],
+    {"data": {"name": "@DATASET@"},
+     "transform": ["@...FILTER@", {"calculate": "datum[colour_by]", "as": "value"}],
      "mark": {"type": "circle", "size": 150, "stroke": "#333", "strokeWidth": 0.6, "opacity": 1},
      "encoding": {
-       "x": {"field": "x_mm", "type": "quantitative", "title": "x in O (mm)", "scale": {"domain": @XDOMAIN@, "nice": false}},
-       "y": {"field": "y_mm", "type": "quantitative", "title": "y in O (mm)", "scale": {"domain": @YDOMAIN@, "nice": false}},
+       "x": {"field": "x_mm", "type": "quantitative", "title": "x in O (mm)", "scale": {"domain": "@XDOMAIN@", "nice": false}},
+       "y": {"field": "y_mm", "type": "quantitative", "title": "y in O (mm)", "scale": {"domain": "@YDOMAIN@", "nice": false}},
        "color": {"field": "value", "type": "quantitative", "title": "selected",
                  "scale": {"scheme": "turbo", "reverse": {"expr": "indexof(colour_by, 'conformance') >= 0"}}},
-       "tooltip": @TOOLTIP@}},
-    {"data": {"values": @REFS@},
+       "tooltip": "@TOOLTIP@"}},
+    {"data": {"values": "@REFS@"},
      "mark": {"type": "point", "shape": "triangle-up", "size": 260, "filled": true, "color": "#000"},
      "encoding": {"x": {"field": "x_mm", "type": "quantitative"}, "y": {"field": "y_mm", "type": "quantitative"},
                   "tooltip": [{"field": "id", "title": "reference hole"}, {"field": "x_mm"}, {"field": "y_mm"}]}},
-    {"data": {"values": @REFS@},
+    {"data": {"values": "@REFS@"},
      "mark": {"type": "text", "dy": -16, "fontSize": 11, "fontWeight": "bold"},
      "encoding": {"x": {"field": "x_mm", "type": "quantitative"}, "y": {"field": "y_mm", "type": "quantitative"},
                   "text": {"field": "id"}}}
@@ -140,7 +146,8 @@ ChartBlock PanelMapChart(const ReportContext& context, const std::string& datase
   Extent extent;
   for (std::size_t r = 0; r < holes.row_count(); ++r) {
     if (!layout.empty() && layout_column && holes.Cell(r, *layout_column) != layout) continue;
-    extent.Add(holes.Number(r, x), holes.Number(r, y));
+    extent.Add(holes.BoundedNumber(r, x, kMaxLengthMm, "mm"),
+               holes.BoundedNumber(r, y, kMaxLengthMm, "mm"));
   }
   for (const JsonValue& ref : reference_holes.items()) {
     extent.Add(ref.Find("x_mm")->number(), ref.Find("y_mm")->number());
@@ -159,8 +166,10 @@ ChartBlock PanelMapChart(const ReportContext& context, const std::string& datase
     const bool conformance = column == "conformance_pct";
     const bool rms = column.find("_rms_") != std::string::npos;
     if (!(p95 || conformance || rms) || !holes.IsNumericColumn(*holes.Column(column))) continue;
-    options.Push(column);
-    if (default_option.empty() || column == "position_inplane_p95_mm") default_option = column;
+    options.Push(holes.FieldName(column));
+    if (default_option.empty() || column == "position_inplane_p95_mm") {
+      default_option = holes.FieldName(column);
+    }
   }
   if (default_option.empty()) default_option = "x_mm";
   if (options.items().empty()) options.Push(default_option);
@@ -175,12 +184,6 @@ ChartBlock PanelMapChart(const ReportContext& context, const std::string& datase
     t.Set("format", ".4~f");
     tooltip.Push(std::move(t));
   }
-  auto domain = [](double a, double b) {
-    JsonValue d = JsonValue::MakeArray();
-    d.Push(a);
-    d.Push(b);
-    return d.Serialize();
-  };
   ChartBlock chart;
   chart.title = title;
   chart.how_to_read_html =
@@ -188,20 +191,21 @@ ChartBlock PanelMapChart(const ReportContext& context, const std::string& datase
       "coloured by the value chosen below the chart (per-hole p95 of a metric, or conformance; "
       "the colour scale is reversed for conformance so that red is always bad). Black triangles "
       "are the reference holes. Hover for the values.";
-  chart.spec = SpecFromTemplate(
-      kPanelMapTemplate,
-      {{"DEFAULT", JsonQuote(default_option)},
-       {"OPTIONS", options.Serialize()},
-       {"WIDTH", std::to_string(width)},
-       {"HEIGHT", std::to_string(height)},
-       {"DATASET", JsonQuote(dataset)},
-       {"FILTER", layout.empty() ? std::string()
-                                 : "{\"filter\": {\"field\": \"layout\", \"equal\": " +
-                                       JsonQuote(layout) + "}},"},
-       {"XDOMAIN", domain(x0, x1)},
-       {"YDOMAIN", domain(y0, y1)},
-       {"TOOLTIP", tooltip.Serialize()},
-       {"REFS", reference_holes.Serialize()}});
+  JsonValue filter = JsonValue::MakeArray();
+  if (!layout.empty()) {
+    filter.Push(SpecFromTemplate(R"json({"filter": {"field": "layout", "equal": "@LAYOUT@"}})json",
+                                 {{"LAYOUT", layout}}));
+  }
+  chart.spec = SpecFromTemplate(kPanelMapTemplate, {{"DEFAULT", default_option},
+                                                    {"OPTIONS", options},
+                                                    {"WIDTH", width},
+                                                    {"HEIGHT", height},
+                                                    {"DATASET", dataset},
+                                                    {"FILTER", filter},
+                                                    {"XDOMAIN", JsonArray({x0, x1})},
+                                                    {"YDOMAIN", JsonArray({y0, y1})},
+                                                    {"TOOLTIP", tooltip},
+                                                    {"REFS", reference_holes}});
   chart.datasets = {dataset};
   return chart;
 }
@@ -334,7 +338,7 @@ ReportSection RunSection(const ReportContext& context, const std::string& title)
   if (context.Table("holes.csv")) {
     section.charts.push_back(PanelMapChart(
         context, "holes.csv", "",
-        ReferenceHoleValues(context.manifest().FindPath("resolved_study.workpiece.reference_holes"),
+        ReferenceHoleValues(context, context.manifest().FindPath("resolved_study.workpiece.reference_holes"),
                             ""),
         "Panel map: every drill hole, coloured by its result"));
   }

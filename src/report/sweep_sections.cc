@@ -15,69 +15,80 @@ const char* kConformanceTemplate = R"json({
   "data": {"name": "sweep.csv"},
   "width": 560, "height": 300,
   "layer": [
-    @BRACKET@
-    @BAND@
+    "@...BRACKET@",
+    "@...BAND@",
     {"mark": {"type": "line", "point": {"filled": true, "size": 60}, "color": "#4c78a8", "tooltip": true},
-     "encoding": {"x": {"field": @PARAM@, "type": "quantitative", "title": @PARAM_TITLE@, "scale": {"zero": false}},
-                  "y": {"field": @CONFORMANCE@, "type": "quantitative", "title": @Y_TITLE@, "scale": {"zero": false}},
-                  "tooltip": [{"field": @PARAM@}, {"field": @CONFORMANCE@, "format": ".3f"}]}},
+     "encoding": {"x": {"field": "@PARAM@", "type": "quantitative", "title": "@PARAM_TITLE@", "scale": {"zero": false}},
+                  "y": {"field": "@CONFORMANCE@", "type": "quantitative", "title": "@Y_TITLE@", "scale": {"zero": false}},
+                  "tooltip": [{"field": "@PARAM@"}, {"field": "@CONFORMANCE@", "format": ".3f"}]}},
     {"data": {"values": [{}]},
      "mark": {"type": "rule", "color": "#d62728", "strokeDash": [5, 3], "strokeWidth": 2},
-     "encoding": {"y": {"datum": @TARGET@}}},
+     "encoding": {"y": {"datum": "@TARGET@"}}},
     {"data": {"values": [{}]},
      "mark": {"type": "text", "color": "#d62728", "align": "left", "dy": -6, "x": 4},
-     "encoding": {"y": {"datum": @TARGET@}, "text": {"value": @TARGET_LABEL@}}}
-    @ALLOCATED@
+     "encoding": {"y": {"datum": "@TARGET@"}, "text": {"value": "@TARGET_LABEL@"}}},
+    "@...ALLOCATED@"
   ]
 })json";
 
 const char* kBracketLayer = R"json(
-    {"data": {"values": [{"lo": @LO@, "hi": @HI@}]},
+    {"data": {"values": [{"lo": "@LO@", "hi": "@HI@"}]},
      "mark": {"type": "rect", "color": "#f2a93b", "opacity": 0.35},
-     "encoding": {"x": {"field": "lo", "type": "quantitative"}, "x2": {"field": "hi"}}},)json";
+     "encoding": {"x": {"field": "lo", "type": "quantitative"}, "x2": {"field": "hi"}}})json";
 
-const char* kAllocatedLayer = R"json(,
-    {"data": {"values": [{"value": @LO@}]},
+const char* kAllocatedLayers = R"json([
+    {"data": {"values": [{"value": "@LO@"}]},
      "mark": {"type": "rule", "color": "#2ca02c", "strokeWidth": 2},
      "encoding": {"x": {"field": "value", "type": "quantitative"}}},
-    {"data": {"values": [{"value": @LO@, "label": @ALLOCATED_LABEL@}]},
+    {"data": {"values": [{"value": "@LO@", "label": "@ALLOCATED_LABEL@"}]},
      "mark": {"type": "text", "color": "#2ca02c", "align": "right", "dx": -6, "y": 12},
-     "encoding": {"x": {"field": "value", "type": "quantitative"}, "text": {"field": "label"}}})json";
+     "encoding": {"x": {"field": "value", "type": "quantitative"}, "text": {"field": "label"}}}])json";
 
 const char* kBandLayer = R"json(
     {"mark": {"type": "area", "color": "#4c78a8", "opacity": 0.2},
-     "encoding": {"x": {"field": @PARAM@, "type": "quantitative"},
-                  "y": {"field": @LO_COLUMN@, "type": "quantitative"}, "y2": {"field": @HI_COLUMN@}}},)json";
+     "encoding": {"x": {"field": "@PARAM@", "type": "quantitative"},
+                  "y": {"field": "@LO_COLUMN@", "type": "quantitative"}, "y2": {"field": "@HI_COLUMN@"}}})json";
 
 const char* kFoldTemplate = R"json({
   "data": {"name": "sweep.csv"},
-  "transform": [{"fold": @COLUMNS@, "as": ["column", "value"]}],
+  "transform": [{"fold": "@COLUMNS@", "as": ["column", "value"]}],
   "width": 560, "height": 260,
   "layer": [
     {"mark": {"type": "line", "point": true, "tooltip": true},
-     "encoding": {"x": {"field": @PARAM@, "type": "quantitative", "title": @PARAM_TITLE@},
-                  "y": {"field": "value", "type": "quantitative", "title": @Y_TITLE@},
-                  "color": {"field": "column", "type": "nominal", "title": null}}}
-    @LIMIT@
+     "encoding": {"x": {"field": "@PARAM@", "type": "quantitative", "title": "@PARAM_TITLE@"},
+                  "y": {"field": "value", "type": "quantitative", "title": "@Y_TITLE@"},
+                  "color": {"field": "column", "type": "nominal", "title": null}}},
+    "@...LIMIT@"
   ]
 })json";
+
+const char* kLimitRule = R"json(
+    {"data": {"values": [{}]}, "mark": {"type": "rule", "color": "#d62728", "strokeDash": [5, 3]},
+     "encoding": {"y": {"datum": "@LIMIT@"}}})json";
 
 const char* kHeatTemplate = R"json({
   "data": {"name": "sweep.csv"},
   "transform": [{"filter": "datum.kind !== 'bisection'"},
-                {"calculate": "datum[@CONFORMANCE@] >= @TARGET@ ? 'meets the target' : 'fails'", "as": "verdict"}],
+                {"calculate": "@VERDICT@", "as": "verdict"}],
   "width": {"step": 60}, "height": {"step": 40},
-  "encoding": {"x": {"field": @PARAM@, "type": "ordinal", "title": @PARAM_TITLE@},
-               "y": {"field": @PARAM2@, "type": "ordinal", "title": @PARAM2_TITLE@, "sort": "descending"}},
+  "encoding": {"x": {"field": "@PARAM@", "type": "ordinal", "title": "@PARAM_TITLE@"},
+               "y": {"field": "@PARAM2@", "type": "ordinal", "title": "@PARAM2_TITLE@", "sort": "descending"}},
   "layer": [
     {"mark": {"type": "rect", "tooltip": true},
-     "encoding": {"color": {"field": @CONFORMANCE@, "type": "quantitative", "title": @Y_TITLE@, "scale": {"scheme": "redyellowgreen"}},
+     "encoding": {"color": {"field": "@CONFORMANCE@", "type": "quantitative", "title": "@Y_TITLE@", "scale": {"scheme": "redyellowgreen"}},
                   "stroke": {"field": "verdict", "type": "nominal", "scale": {"domain": ["meets the target", "fails"], "range": ["#000", "transparent"]}, "title": null},
                   "strokeWidth": {"value": 2}}},
     {"mark": {"type": "text", "fontSize": 10},
-     "encoding": {"text": {"field": @CONFORMANCE@, "type": "quantitative", "format": ".2f"}}}
+     "encoding": {"text": {"field": "@CONFORMANCE@", "type": "quantitative", "format": ".2f"}}}
   ]
 })json";
+
+// An optional layer: one or none.
+JsonValue Optional(bool present, const char* layer, const SpecValues& values) {
+  JsonValue layers = JsonValue::MakeArray();
+  if (present) layers.Push(SpecFromTemplate(layer, values));
+  return layers;
+}
 
 }  // namespace
 
@@ -175,35 +186,32 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
       "between the last point meeting the target and the first failing one, then refined by "
       "bisection (allocation.csv).</p>";
   const std::string target_label = "target " + FormatNumber(target) + " %";
-  auto ci_band = [&](const std::string& column) {
-    const auto l = sweep.Column(column + "_ci_lo");
-    const auto h = sweep.Column(column + "_ci_hi");
-    return l && h ? std::string(kBandLayer) : std::string();
-  };
+  auto field = [&](const std::string& column) { return JsonValue(sweep.FieldName(column)); };
   if (params.size() == 1) {
-    std::string band = ci_band(conformance);
+    const bool band =
+        sweep.HasColumn(conformance + "_ci_lo") && sweep.HasColumn(conformance + "_ci_hi");
     ChartBlock chart;
     chart.title = "Conformance (" + target_metric + ") against " + paths[0];
     chart.how_to_read_html =
         "Blue: the conformance at each sweep point; red dashed: the target. Green: the largest "
         "value verified to meet the target; orange band: the bracket to the first value verified "
         "to fail." +
-        std::string(band.empty() ? "" : " Shaded: the conformance's confidence band.");
-    std::vector<std::pair<std::string, std::string>> values = {
-        {"BRACKET", lo && hi ? kBracketLayer : ""},
-        {"BAND", band},
-        {"ALLOCATED", lo ? kAllocatedLayer : ""},
-        {"LO_COLUMN", JsonQuote(conformance + "_ci_lo")},
-        {"HI_COLUMN", JsonQuote(conformance + "_ci_hi")},
-        {"LO", lo ? FormatNumber(*lo) : "0"},
-        {"HI", hi ? FormatNumber(*hi) : "0"},
-        {"ALLOCATED_LABEL", JsonQuote(lo ? "allowed " + Fixed(*lo, 4) : "")},
-        {"PARAM", JsonQuote(params[0])},
-        {"PARAM_TITLE", JsonQuote(paths[0])},
-        {"CONFORMANCE", JsonQuote(conformance)},
-        {"Y_TITLE", JsonQuote(target_metric + " conformance (%)")},
-        {"TARGET", FormatNumber(target)},
-        {"TARGET_LABEL", JsonQuote(target_label)}};
+        std::string(!band ? "" : " Shaded: the conformance's confidence band.");
+    const SpecValues values = {
+        {"BRACKET", Optional(lo && hi, kBracketLayer, {{"LO", lo.value_or(0)}, {"HI", hi.value_or(0)}})},
+        {"BAND", Optional(band, kBandLayer,
+                          {{"PARAM", field(params[0])},
+                           {"LO_COLUMN", field(conformance + "_ci_lo")},
+                           {"HI_COLUMN", field(conformance + "_ci_hi")}})},
+        {"ALLOCATED", lo ? SpecFromTemplate(kAllocatedLayers,
+                                            {{"LO", *lo}, {"ALLOCATED_LABEL", "allowed " + Fixed(*lo, 4)}})
+                         : JsonValue::MakeArray()},
+        {"PARAM", field(params[0])},
+        {"PARAM_TITLE", paths[0]},
+        {"CONFORMANCE", field(conformance)},
+        {"Y_TITLE", target_metric + " conformance (%)"},
+        {"TARGET", target},
+        {"TARGET_LABEL", target_label}};
     chart.spec = SpecFromTemplate(kConformanceTemplate, values);
     chart.datasets = {"sweep.csv"};
     section.charts.push_back(std::move(chart));
@@ -215,30 +223,25 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
         const std::string suffix = "_p95_" + unit;
         if (column.size() > suffix.size() &&
             column.compare(column.size() - suffix.size(), suffix.size(), suffix) == 0) {
-          columns.Push(column);
+          columns.Push(sweep.FieldName(column));
         }
       }
       if (columns.items().empty()) continue;
       const JsonValue* limit = context.manifest().FindPath(
           unit == "mm" ? "resolved_study.spec.position_mm" : "resolved_study.spec.normality_deg");
-      std::string limit_layer;
-      if (limit && limit->is_number()) {
-        limit_layer =
-            ",{\"data\": {\"values\": [{}]}, \"mark\": {\"type\": \"rule\", \"color\": "
-            "\"#d62728\", \"strokeDash\": [5, 3]}, "
-            "\"encoding\": {\"y\": {\"datum\": " +
-            limit->number_text() + "}}}";
-      }
+      const bool has_limit = limit && limit->is_number();
+      const JsonValue limit_layer =
+          Optional(has_limit, kLimitRule, has_limit ? SpecValues{{"LIMIT", *limit}} : SpecValues{});
       ChartBlock p95;
       p95.title = "Panel p95 (" + unit + ") against " + paths[0];
       p95.how_to_read_html =
           "The panel p95 of each metric at each sweep point; the red dashed line is the spec "
           "limit for this unit (position or normality).";
       p95.spec = SpecFromTemplate(kFoldTemplate, {{"LIMIT", limit_layer},
-                                                  {"COLUMNS", columns.Serialize()},
-                                                  {"PARAM", JsonQuote(params[0])},
-                                                  {"PARAM_TITLE", JsonQuote(paths[0])},
-                                                  {"Y_TITLE", JsonQuote("p95 (" + unit + ")")}});
+                                                  {"COLUMNS", columns},
+                                                  {"PARAM", field(params[0])},
+                                                  {"PARAM_TITLE", paths[0]},
+                                                  {"Y_TITLE", "p95 (" + unit + ")"}});
       p95.datasets = {"sweep.csv"};
       section.charts.push_back(std::move(p95));
     }
@@ -250,13 +253,18 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
         "Each cell is one sweep point, coloured and labelled by its conformance; cells outlined "
         "in black meet the target of " +
         HtmlEscape(FormatNumber(target)) + " %.";
-    heat.spec = SpecFromTemplate(kHeatTemplate, {{"PARAM", JsonQuote(params[0])},
-                                                 {"PARAM_TITLE", JsonQuote(paths[0])},
-                                                 {"PARAM2", JsonQuote(params[1])},
-                                                 {"PARAM2_TITLE", JsonQuote(paths[1])},
-                                                 {"CONFORMANCE", JsonQuote(conformance)},
-                                                 {"Y_TITLE", JsonQuote("conformance (%)")},
-                                                 {"TARGET", FormatNumber(target)}});
+    // The verdict is an expression of Vega's: the column name goes in as
+    // one of its string literals, the target as a number.
+    const std::string verdict = "datum[" + VegaString(sweep.FieldName(conformance)) +
+                                "] >= " + FormatNumber(target) +
+                                " ? 'meets the target' : 'fails'";
+    heat.spec = SpecFromTemplate(kHeatTemplate, {{"VERDICT", verdict},
+                                                 {"PARAM", field(params[0])},
+                                                 {"PARAM_TITLE", paths[0]},
+                                                 {"PARAM2", field(params[1])},
+                                                 {"PARAM2_TITLE", paths[1]},
+                                                 {"CONFORMANCE", field(conformance)},
+                                                 {"Y_TITLE", "conformance (%)"}});
     heat.datasets = {"sweep.csv"};
     section.charts.push_back(std::move(heat));
   }

@@ -74,8 +74,9 @@ TEST(CsvTableTest, ReadsByHeaderAndNamesTheLineOfABadRow) {
   EXPECT_FALSE(table.Column("d"));
   EXPECT_TRUE(table.IsNumericColumn(0));
   EXPECT_FALSE(table.IsNumericColumn(1));
-  EXPECT_EQ(table.ToJson().Serialize(),
-            R"([{"a":1,"b":"x","c":null},{"a":2.5e-3,"b":"y,z","c":7}])");
+  std::string json;
+  table.AppendJson(json);
+  EXPECT_EQ(json, R"([{"a":1,"b":"x","c":null},{"a":2.5e-3,"b":"y,z","c":7}])");
   EXPECT_EQ(table.FindRow({{"b", "y,z"}}), std::optional<std::size_t>(1));
   auto message = [](const std::string& text) {
     try {
