@@ -336,16 +336,20 @@ void HeldFolder::WriteFileAtomically(const std::string& name, const std::string&
     }
     ::closedir(listing);
   }
-  try {
-    WriteAndSync(fd_, temporary, content, what);
-    FaultPoint("file_staged");
-    // The name must still lead here, or the file would join another set.
+  // The name must still lead here, or the file would join another set.
+  auto check_held = [&] {
     struct stat held {}, named {};
     if (::fstat(fd_, &held) != 0 || ::stat(path_.c_str(), &named) != 0 ||
         held.st_dev != named.st_dev || held.st_ino != named.st_ino) {
       Fail(what, "the folder was replaced while it was read (by a posebudget run?); nothing was "
                  "written: run the command again");
     }
+  };
+  check_held();
+  try {
+    WriteAndSync(fd_, temporary, content, what);
+    FaultPoint("file_staged");
+    check_held();
     if (::renameat(fd_, temporary.c_str(), fd_, name.c_str()) != 0) FailErrno(what, errno);
   } catch (...) {
     ::unlinkat(fd_, temporary.c_str(), 0);

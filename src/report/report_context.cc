@@ -168,6 +168,11 @@ std::string VegaString(const std::string& text) {
   return quoted;
 }
 
+std::string AxisTitle(std::string text) {
+  std::replace(text.begin(), text.end(), '\\', '_');
+  return text;
+}
+
 std::string HtmlEscape(const std::string& text) {
   std::string out;
   out.reserve(text.size());

@@ -112,6 +112,11 @@ JsonValue JsonArray(std::initializer_list<JsonValue> items);
 // `text` as a string literal of Vega's expression language (for a
 // "calculate" or "filter" expression built in code).
 std::string VegaString(const std::string& text);
+// `text` (a name from a report file) as a chart's axis or legend title:
+// each backslash becomes '_', because Vega-Lite builds its tooltips'
+// expressions from the titles and does not escape a backslash (a title
+// holding \" broke the chart).
+std::string AxisTitle(std::string text);
 // HTML-escaped text.
 std::string HtmlEscape(const std::string& text);
 // A number with `decimals` decimals, for the text of the page.

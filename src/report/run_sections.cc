@@ -95,7 +95,7 @@ ChartBlock HistogramChart(const ReportContext& context, const std::string& metri
   chart.spec = SpecFromTemplate(kHistogramTemplate, {{"LIMIT_LAYER", limit_layer},
                                                      {"METRIC", metric},
                                                      {"AGAINST_LIMIT", against_limit},
-                                                     {"XTITLE", metric + " (" + unit + ")"}});
+                                                     {"XTITLE", AxisTitle(metric + " (" + unit + ")")}});
   chart.datasets = {"histograms.csv"};
   return chart;
 }

@@ -207,9 +207,9 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
                                             {{"LO", *lo}, {"ALLOCATED_LABEL", "allowed " + Fixed(*lo, 4)}})
                          : JsonValue::MakeArray()},
         {"PARAM", field(params[0])},
-        {"PARAM_TITLE", paths[0]},
+        {"PARAM_TITLE", AxisTitle(paths[0])},
         {"CONFORMANCE", field(conformance)},
-        {"Y_TITLE", target_metric + " conformance (%)"},
+        {"Y_TITLE", AxisTitle(target_metric + " conformance (%)")},
         {"TARGET", target},
         {"TARGET_LABEL", target_label}};
     chart.spec = SpecFromTemplate(kConformanceTemplate, values);
@@ -240,7 +240,7 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
       p95.spec = SpecFromTemplate(kFoldTemplate, {{"LIMIT", limit_layer},
                                                   {"COLUMNS", columns},
                                                   {"PARAM", field(params[0])},
-                                                  {"PARAM_TITLE", paths[0]},
+                                                  {"PARAM_TITLE", AxisTitle(paths[0])},
                                                   {"Y_TITLE", "p95 (" + unit + ")"}});
       p95.datasets = {"sweep.csv"};
       section.charts.push_back(std::move(p95));
@@ -260,9 +260,9 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
                                 " ? 'meets the target' : 'fails'";
     heat.spec = SpecFromTemplate(kHeatTemplate, {{"VERDICT", verdict},
                                                  {"PARAM", field(params[0])},
-                                                 {"PARAM_TITLE", paths[0]},
+                                                 {"PARAM_TITLE", AxisTitle(paths[0])},
                                                  {"PARAM2", field(params[1])},
-                                                 {"PARAM2_TITLE", paths[1]},
+                                                 {"PARAM2_TITLE", AxisTitle(paths[1])},
                                                  {"CONFORMANCE", field(conformance)},
                                                  {"Y_TITLE", "conformance (%)"}});
     heat.datasets = {"sweep.csv"};

@@ -4,6 +4,8 @@
 // errors exit 2 with the system's reason, a failed write to standard output
 // is an error, and every manifest is strict JSON.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -143,6 +145,73 @@ TEST_F(ReportFolderTest, AKillDuringTheCommitLeavesOneWholeSet) {
     EXPECT_TRUE(Temporaries(parent).empty());
     EXPECT_EQ(CsvPart(ReadSet(out)), after);  // the next run left this set alone
   }
+}
+
+// The entries of `folder` named `.report.html.tmp-*`.
+std::vector<std::string> PageTemporaries(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".report.html.tmp-", 0) == 0) names.push_back(name);
+  }
+  return names;
+}
+
+// A `report` killed while writing the page leaves its temporary; the next
+// `report` into the folder removes it (and one of any dead process), and
+// leaves a live process's alone.
+TEST_F(ReportFolderTest, TheNextReportRemovesATemporaryAKilledReportLeft) {
+  const fs::path out = directory_ / "out";
+  ASSERT_EQ(Run(out, 1).exit_code, 0);
+  const std::string live = ".report.html.tmp-" + std::to_string(::getpid());
+  WriteWholeFile(out / live, "being written");
+  ::setenv("POSEBUDGET_FAULT_AT", "file_staged", 1);
+  const auto killed = RunPosebudget("report '" + out.string() + "'");
+  ::unsetenv("POSEBUDGET_FAULT_AT");
+  EXPECT_NE(killed.exit_code, 0) << "not killed: " << killed.err;
+  EXPECT_EQ(PageTemporaries(out).size(), 2u);  // the live one and the killed report's
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // reaped: the pid is free
+  WriteWholeFile(out / (".report.html.tmp-" + std::to_string(child)), "half a page");
+  const auto next = RunPosebudget("report '" + out.string() + "'");
+  ASSERT_EQ(next.exit_code, 0) << next.err;
+  EXPECT_EQ(PageTemporaries(out), std::vector<std::string>{live});
+}
+
+// A `report` racing a `run` into the same folder. The report stops just
+// after reading the folder (POSEBUDGET_STOP_AT=report_read: no sleep races
+// it), a run replaces the set, then the report goes on. Its page, built
+// from the old CSVs, must not join the new set: it did, 1 in 12-25 tries of
+// a free race. The report writes nothing and says why (exit 2).
+TEST_F(ReportFolderTest, AReportRacingARunNeverJoinsTheNewSet) {
+  const fs::path out = directory_ / "out";
+  ASSERT_EQ(Run(out, 1).exit_code, 0);
+  const fs::path err = directory_ / "report.err";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setenv("POSEBUDGET_STOP_AT", "report_read", 1);
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, STDERR_FILENO);
+    ::execl(kBinary.c_str(), kBinary.c_str(), "report", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, WUNTRACED), pid);
+  ASSERT_TRUE(WIFSTOPPED(status)) << "the report did not stop after reading the folder";
+  const auto run = Run(out, 2);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const ReportSet new_set = ReadSet(out);
+  ::kill(pid, SIGCONT);
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(ReadWholeFile(err).find("the folder was replaced while it was read"),
+            std::string::npos)
+      << ReadWholeFile(err);
+  EXPECT_EQ(ReadSet(out), new_set);  // the run's whole set, its own page with it
 }
 
 // A run replaces its folder whole, so a folder that holds anything but an

@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
+#include <fstream>
 #include <functional>
+#include <regex>
+#include <set>
 
 #include "io/csv.h"
 #include "io/input_error.h"
@@ -261,6 +265,272 @@ TEST_F(ReportCommandTest, BadFoldersExitTwoNamingFileAndLineAndWriteNothing) {
   result = RunPosebudget("report " + (directory_ / "nowhere").string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find("not a folder"), std::string::npos) << result.err;
+}
+
+// The chart specs of the page, as report.html carries them.
+JsonValue EmbeddedCharts(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"report-charts\">";
+  const std::size_t start = html.find(open);
+  EXPECT_NE(start, std::string::npos);
+  const std::size_t end = html.find("</script>", start);
+  return ParseJson(html.substr(start + open.size(), end - start - open.size()), "report-charts");
+}
+
+// Every "field" a spec names (and the names it makes with "as", and the
+// keys of its inline values, which it may name too).
+void CollectFields(const JsonValue& v, std::set<std::string>* fields,
+                   std::set<std::string>* made) {
+  if (v.is_array()) {
+    for (const JsonValue& item : v.items()) CollectFields(item, fields, made);
+    return;
+  }
+  if (!v.is_object()) return;
+  for (std::size_t i = 0; i < v.keys().size(); ++i) {
+    const std::string& key = v.keys()[i];
+    const JsonValue& item = v.items()[i];
+    if (key == "field" && item.is_string()) fields->insert(item.string());
+    if (key == "as" && item.is_string()) made->insert(item.string());
+    if (key == "as" && item.is_array()) {
+      for (const JsonValue& a : item.items()) made->insert(a.string());
+    }
+    if (key == "fold" && item.is_array()) {
+      for (const JsonValue& a : item.items()) fields->insert(a.string());
+    }
+    if (key == "values" && item.is_array()) {
+      for (const JsonValue& row : item.items()) {
+        if (row.is_object()) made->insert(row.keys().begin(), row.keys().end());
+      }
+    }
+    if (key == "fields" && item.is_array()) {  // a lookup's: from the other data set
+      for (const JsonValue& a : item.items()) made->insert(a.string());
+    }
+    CollectFields(item, fields, made);
+  }
+}
+
+// Each chart of the page names only fields its data has (or it makes), and
+// the page's charts are `titles` (each a prefix), in order.
+void ExpectChartsReadTheirData(const fs::path& folder, const std::vector<std::string>& titles) {
+  const std::string html = ReadWholeFile(folder / "report.html");
+  const JsonValue data = EmbeddedData(html);
+  const JsonValue charts = EmbeddedCharts(html);
+  ASSERT_EQ(charts.items().size(), titles.size()) << folder;
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < titles.size(); ++k) {
+    at = html.find("<div class=\"chart-block\"><h3>" + titles[k], at);
+    EXPECT_NE(at, std::string::npos) << folder << ": no chart '" << titles[k] << "' in order";
+    if (at == std::string::npos) at = 0;
+    const JsonValue& chart = charts.items()[k];
+    std::set<std::string> fields, made;
+    CollectFields(*chart.Find("spec"), &fields, &made);
+    for (const JsonValue& name : chart.Find("datasets")->items()) {
+      const JsonValue& rows = *data.Find(name.string());
+      if (!rows.items().empty()) {
+        made.insert(rows.items()[0].keys().begin(), rows.items()[0].keys().end());
+      }
+    }
+    for (const std::string& field : fields) {
+      EXPECT_TRUE(made.count(field)) << folder << " chart " << k + 1 << " (" << titles[k]
+                                     << ") names field '" << field << "', not in its data";
+    }
+  }
+}
+
+const std::string kTwoParameterSweep =
+    std::string(POSEBUDGET_SOURCE_DIR) + "/tests/report/sweep_two_parameters.yaml";
+
+// A real two-parameter sweep (2 x 2 points): the run writes its reports
+// and the page with its heat map, whose verdict expression is Vega's and
+// names the conformance column as a string literal (the template once put
+// a JSON-quoted name inside a JSON string: every two-parameter sweep
+// failed after all its runs, exit 1, no reports). `report` rebuilds the
+// same page.
+TEST_F(ReportCommandTest, ATwoParameterSweepWritesItsHeatMap) {
+  const fs::path out = directory_ / "sweep2";
+  const auto result = RunPosebudget("run " + kTwoParameterSweep + " --samples 20 --quiet --out " +
+                                    out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  ASSERT_TRUE(fs::exists(out / "sweep.csv"));
+  const std::string html = ReadWholeFile(out / "report.html");
+  const JsonValue charts = EmbeddedCharts(html);
+  ASSERT_EQ(charts.items().size(), 1u);
+  const JsonValue& spec = *charts.items()[0].Find("spec");
+  EXPECT_EQ(spec.Find("transform")->items()[1].Find("calculate")->string(),
+            "datum[\"holes_conformance_pct\"] >= 99.73 ? 'meets the target' : 'fails'");
+  EXPECT_EQ(spec.FindPath("encoding.x")->Find("field")->string(),
+            "errors_reference_holes_position_mm_max");
+  EXPECT_EQ(spec.FindPath("encoding.y")->Find("field")->string(),
+            "errors_tracker_in_situ_sigma_mm");
+  EXPECT_EQ(spec.FindPath("encoding.y")->Find("title")->string(),
+            "errors.tracker.in_situ_sigma_mm");
+  ExpectChartsReadTheirData(out, {"Conformance (holes) over errors.reference_holes.position_mm.max "
+                                  "and errors.tracker.in_situ_sigma_mm"});
+  ExpectDataEqualsCsvs(out);
+  fs::remove(out / "report.html");
+  const auto again = RunPosebudget("report " + out.string());
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(ReadWholeFile(out / "report.html"), html);
+}
+
+// Every chart template, on a real folder of each study type that has
+// charts: each names only fields its data carries.
+TEST_F(ReportCommandTest, EveryChartTemplateReadsItsData) {
+  const std::vector<std::string> run = {"position_3d (mm)", "position_inplane (mm)",
+                                        "position_normal (mm)", "normality_angle (deg)",
+                                        "rotation_angle (deg)", "Panel map", "Loop outcomes",
+                                        "Calibration"};
+  auto with_run = [&](std::vector<std::string> titles) {
+    titles.insert(titles.end(), run.begin(), run.end());
+    return titles;
+  };
+  Run("baseline", directory_ / "baseline");
+  ExpectChartsReadTheirData(directory_ / "baseline", run);
+  Run("sweep", directory_ / "sweep");
+  ExpectChartsReadTheirData(directory_ / "sweep",
+                            {"Conformance (holes) against", "Panel p95 (mm) against",
+                             "Panel p95 (deg) against"});
+  Run("budget", directory_ / "budget");
+  std::vector<std::string> budget;
+  const CsvTable table("budget.csv", ReadWholeFile(directory_ / "budget" / "budget.csv"));
+  std::set<std::string> metrics;
+  for (std::size_t r = 0; r < table.row_count(); ++r) metrics.insert(table.Cell(r, 1));
+  for (std::size_t k = 0; k < metrics.size(); ++k) budget.push_back("Contributors to");
+  for (std::size_t k = 0; k < metrics.size(); ++k) budget.push_back("Per-hole ST");
+  ExpectChartsReadTheirData(directory_ / "budget", with_run(budget));
+  // The layouts study without its leave-one-out and move runs (6 of 86).
+  WriteWholeFile(directory_ / "layouts.yaml", testing::ShippedStudyText("layouts"));
+  const auto layouts = RunPosebudget("run " + (directory_ / "layouts.yaml").string() +
+                                     " --samples 12 --quiet --out " +
+                                     (directory_ / "layouts").string());
+  ASSERT_EQ(layouts.exit_code, 0) << layouts.err;
+  const CsvTable rows("layouts.csv", ReadWholeFile(directory_ / "layouts" / "layouts.csv"));
+  std::set<std::string> names;
+  for (std::size_t r = 0; r < rows.row_count(); ++r) names.insert(rows.Cell(r, 0));
+  std::vector<std::string> layout_titles = {"Panel p95 against the baseline layout"};
+  for (std::size_t k = 0; k < names.size(); ++k) layout_titles.push_back("Panel map, layout");
+  ExpectChartsReadTheirData(directory_ / "layouts", with_run(layout_titles));
+}
+
+// Replaces the first `from` in `file` of `folder` by `to`.
+void EditFile(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string text = ReadWholeFile(file);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from << " in " << file;
+  WriteWholeFile(file, text.replace(at, from.size(), to));
+}
+
+// Hand-edited folders that once crashed the command or exited 1 are input
+// errors: exit 2, naming the file (and line), nothing written.
+TEST_F(ReportCommandTest, HandEditedFoldersThatOnceCrashedExitTwo) {
+  // A layouts.csv with only its header (SIGSEGV: the baseline layout was
+  // its first row).
+  Run("baseline", directory_ / "baseline", "--no-html");
+  const fs::path layouts = directory_ / "layouts";
+  fs::copy(directory_ / "baseline", layouts);
+  const std::string header =
+      "layout,reference_holes,metric,unit,n,mean,p95,p95_diff,p95_diff_ci_lo,p95_diff_ci_hi\n";
+  WriteWholeFile(layouts / "layouts.csv", header);
+  EditFile(layouts / "manifest.json", "\"study_type\": \"monte_carlo\"",
+           "\"study_type\": \"layouts\"");
+  EditFile(layouts / "manifest.json", "\"reports\": [", "\"reports\": [\"layouts.csv\", ");
+  auto result = RunPosebudget("report " + layouts.string());
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find("layouts.csv:1: no rows, only the header"), std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(layouts / "report.html"));
+
+  // Coordinates of +-1e308 (their span overflowed to infinity: exit 1,
+  // "JSON has no NaN or infinity").
+  const fs::path far = directory_ / "far";
+  fs::copy(directory_ / "baseline", far);
+  const CsvTable holes("holes.csv", ReadWholeFile(far / "holes.csv"));
+  const std::string x = holes.Cell(0, holes.RequireColumn("x_mm"));
+  EditFile(far / "holes.csv", "," + x + ",", ",1e308,");
+  result = RunPosebudget("report " + far.string());
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find("holes.csv:2: column 'x_mm': 1e308 lies beyond +-1000000 mm"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(far / "report.html"));
+  // The same in a reference hole of the manifest.
+  const fs::path far_reference = directory_ / "far_reference";
+  fs::copy(directory_ / "baseline", far_reference);
+  const std::string manifest = ReadWholeFile(far_reference / "manifest.json");
+  const std::size_t refs = manifest.find("\"reference_holes\"", manifest.find("\"workpiece\""));
+  ASSERT_NE(refs, std::string::npos);
+  const std::size_t position = manifest.find("\"position_mm\": [", refs) + 16;
+  WriteWholeFile(far_reference / "manifest.json",
+                 manifest.substr(0, position) + "-1e308, " + manifest.substr(position));
+  result = RunPosebudget("report " + far_reference.string());
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find("manifest.json: reference hole "), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("position_mm -1e308 lies beyond"), std::string::npos) << result.err;
+}
+
+// A report file larger than any input may be (64 MiB) is refused before it
+// is parsed: `report` held 13-30 times a CSV's size and ended in
+// std::bad_alloc on a 300 MB holes.csv.
+TEST_F(ReportCommandTest, AReportFileLargerThanTheInputCapIsRefused) {
+  const fs::path out = directory_ / "baseline";
+  Run("baseline", out, "--no-html");
+  {
+    std::ofstream holes(out / "holes.csv", std::ios::app | std::ios::binary);
+    const std::string block(1 << 20, '\n');
+    for (int k = 0; k < 65; ++k) holes << block;
+  }
+  const auto result = RunPosebudget("report " + out.string());
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find("holes.csv: larger than 64 MiB, the limit for an input file"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+}
+
+// Names from a hand-edited folder with a backslash and quotes: a header
+// becomes a safe field name in the data and the specs, and a summary cell
+// shown as an axis title loses its backslash (Vega-Lite built its tooltips'
+// expressions from both and did not escape a backslash: the chart was not
+// drawn; tests/browser/report_test.mjs draws these pages).
+TEST_F(ReportCommandTest, NamesFromAHandEditedFolderAreSafeForTheCharts) {
+  const fs::path out = directory_ / "baseline";
+  Run("baseline", out, "--no-html");
+  EditFile(out / "holes.csv", "position_inplane_p95_mm", "position\\\"_inplane_p95_mm");
+  for (const char* file : {"summary.csv", "histograms.csv"}) {
+    std::string text = ReadWholeFile(out / file);
+    text = std::regex_replace(text, std::regex("position_3d,"), "position\\\"_3d,");
+    WriteWholeFile(out / file, text);
+  }
+  const auto result = RunPosebudget("report " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string html = ReadWholeFile(out / "report.html");
+  const JsonValue data = EmbeddedData(html);
+  const std::vector<std::string>& keys = data.Find("holes.csv")->items()[0].keys();
+  EXPECT_NE(std::find(keys.begin(), keys.end(), "position___inplane_p95_mm"), keys.end());
+  for (const std::string& key : keys) {
+    EXPECT_EQ(key.find_first_of("\\\"'.[]"), std::string::npos) << key;
+  }
+  const std::string charts = EmbeddedCharts(html).Serialize();
+  EXPECT_NE(charts.find("\"position___inplane_p95_mm\""), std::string::npos);
+  EXPECT_EQ(charts.find("p95\\\\"), std::string::npos) << "a raw header in a spec";
+  EXPECT_NE(charts.find("\"title\":\"position_\\\"_3d (mm)\""), std::string::npos);
+  EXPECT_EQ(charts.find("\"title\":\"position\\\\"), std::string::npos) << "a backslash in a title";
+  ExpectChartsReadTheirData(out, {"position\\&quot;_3d (mm)", "position_inplane (mm)",
+                                  "position_normal (mm)", "normality_angle (deg)",
+                                  "rotation_angle (deg)", "Panel map", "Loop outcomes",
+                                  "Calibration"});
+}
+
+// Field names: kept when safe, made safe and distinct otherwise.
+TEST(CsvTableTest, FieldNamesAreSafeForVegaLiteAndDistinct) {
+  const CsvTable table("f.csv", "a.b,a_b,c\\\"d,e[0],ok\n1,2,3,4,5\n");
+  EXPECT_EQ(table.FieldName(0), "a_b_2");
+  EXPECT_EQ(table.FieldName(1), "a_b");
+  EXPECT_EQ(table.FieldName(2), "c__d");
+  EXPECT_EQ(table.FieldName(3), "e_0_");
+  EXPECT_EQ(table.FieldName(4), "ok");
+  std::string json;
+  table.AppendJson(json);
+  EXPECT_EQ(json, R"([{"a_b_2":1,"a_b":2,"c__d":3,"e_0_":4,"ok":5}])");
 }
 
 TEST(ReportPageTest, UnknownStudyTypeFallsBackToTablesOfEveryCsv) {
