@@ -44,7 +44,22 @@ try {
 // Small runs: the page, not the statistics, is under test. The sanitizer
 // build runs this test too.
 const samples = process.env.POSEBUDGET_BROWSER_SAMPLES || '100';
-const studies = only.length ? only : ['baseline', 'budget', 'layouts', 'sweep'];
+const studies = only.length ? only
+  : ['baseline', 'budget', 'layouts', 'sweep', 'sweep_two_parameters'];
+// Studies that are test fixtures rather than examples in studies/.
+const fixtures = { sweep_two_parameters: 'tests/report/sweep_two_parameters.yaml' };
+// Hand-edited copies of a study's folder, rebuilt with `posebudget report`:
+// names holding a backslash and a quote (a header of holes.csv and
+// sweep.csv, summary.csv's and histograms.csv's metric cells) once broke the
+// expressions Vega-Lite generates from field names and titles.
+const edits = {
+  baseline: [['holes.csv', 'header', 'position_inplane_p95_mm', 'position\\"_inplane_p95_mm'],
+             ['summary.csv', 'all', 'position_3d,', 'position\\"_3d,'],
+             ['histograms.csv', 'all', 'position_3d,', 'position\\"_3d,']],
+  sweep: [['sweep.csv', 'header', 'errors_reference_holes_position_mm_max', 'errors.reference\\"holes'],
+          ['sweep.csv', 'header', 'position_3d_p95_mm,', 'position\\"_3d_p95_mm,']],
+};
+
 
 // The page-open limit. The time is the best of `openLoads` loads of the same
 // page, each in a new tab: the test runs on a shared 2-core machine (CI, or
@@ -116,6 +131,33 @@ function lookup(dir, source, match, column) {
   return row ? row[column] : undefined;
 }
 
+// A two-parameter sweep's heat-map cell labels (conformance, 2 decimals,
+// grid points only); null for any other folder.
+function heatMapLabels(dir) {
+  const manifest = JSON.parse(fs.readFileSync(path.join(dir, 'manifest.json'), 'utf8'));
+  if (manifest.study_type !== 'sweep' || manifest.resolved_study.sweep.parameters.length !== 2) {
+    return null;
+  }
+  const column = manifest.resolved_study.sweep.target.metric + '_conformance_pct';
+  return readCsv(dir, 'sweep.csv').filter((r) => r.kind !== 'bisection')
+    .map((r) => Number(r[column]).toFixed(2));
+}
+
+// A copy of `dir` with `edits` made and its page rebuilt; returns its page.
+function editedCopy(dir, fileEdits) {
+  const copy = dir + '_edited';
+  fs.cpSync(dir, copy, { recursive: true });
+  for (const [file, where, from, to] of fileEdits) {
+    const text = fs.readFileSync(path.join(copy, file), 'utf8');
+    const cut = where === 'header' ? text.indexOf('\n') : text.length;
+    const edited = text.slice(0, cut).split(from).join(to) + text.slice(cut);
+    if (edited === text) throw new Error(`edit of ${file}: no ${from}`);
+    fs.writeFileSync(path.join(copy, file), edited);
+  }
+  execFileSync(binary, ['report', copy], { stdio: ['ignore', 'ignore', 'inherit'] });
+  return pathToFileURL(path.join(copy, 'report.html')).href;
+}
+
 const temp = fs.mkdtempSync(path.join(os.tmpdir(), 'posebudget_browser_'));
 fs.mkdirSync(outputDir, { recursive: true });
 const userDataDir = path.join(temp, 'chromium-profile');
@@ -166,7 +208,7 @@ const summary = [];
 try {
   for (const study of studies) {
     const dir = path.join(temp, study);
-    const studyFile = path.join(sourceDir, 'studies', study + '.yaml');
+    const studyFile = path.join(sourceDir, fixtures[study] || path.join('studies', study + '.yaml'));
     execFileSync(binary, ['run', studyFile, '--samples', samples, '--quiet', '--out', dir],
                  { stdio: ['ignore', 'ignore', 'inherit'] });
     const problems = [];
@@ -214,6 +256,14 @@ try {
         problems.push(`headline ${h.column}: shows ${h.shown} for ${cell}`);
       }
     }
+    if (heatMapLabels(dir)) {
+      // The heat map: one cell label per grid point, its conformance.
+      const texts = await page.evaluate(() =>
+        [...document.querySelectorAll('.chart-block .chart svg text')].map((t) => t.textContent));
+      for (const label of heatMapLabels(dir)) {
+        if (!texts.includes(label)) problems.push(`heat map: no cell labelled ${label}`);
+      }
+    }
     await page.screenshot({ path: path.join(outputDir, `report_${study}.png`), fullPage: true });
     if (process.env.POSEBUDGET_DOCS_DIR) {
       // The README's pictures: the answers and the first charts.
@@ -258,6 +308,17 @@ try {
                  `page open ${best.openMs} ms (best of ${loads.map((l) => l.openMs).join(', ')} ms), ` +
                  `all charts drawn ${all.allMs} ms (best of ${loads.map((l) => l.allMs).join(', ')} ms; ` +
                  `main-thread CPU ${all.cpuMs} ms)`);
+    if (edits[study]) {
+      // The hand-edited copy: every chart drawn, no console error.
+      const edited = await openPage(editedCopy(dir, edits[study]), problems);
+      const drawn = await edited.page.evaluate(() => ({
+        charts: document.querySelectorAll('.chart').length,
+        drawn: document.querySelectorAll('.chart[data-rendered="true"]').length }));
+      if (drawn.drawn !== drawn.charts || drawn.charts === 0) {
+        problems.push(`hand-edited names: ${drawn.drawn} of ${drawn.charts} charts drawn`);
+      }
+      await edited.page.close();
+    }
     if (problems.length) failures.push(...problems.map((p) => `${study}: ${p}`));
   }
 } finally {

@@ -211,7 +211,8 @@ TEST_F(ReportFolderTest, AReportRacingARunNeverJoinsTheNewSet) {
   EXPECT_NE(ReadWholeFile(err).find("the folder was replaced while it was read"),
             std::string::npos)
       << ReadWholeFile(err);
-  EXPECT_EQ(ReadSet(out), new_set);  // the run's whole set, its own page with it
+  // The run's whole set, its own page with it.
+  EXPECT_TRUE(ReadSet(out) == new_set) << "the folder holds a page not built from its files";
 }
 
 // A run replaces its folder whole, so a folder that holds anything but an
