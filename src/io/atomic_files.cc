@@ -327,6 +327,7 @@ void HeldFolder::WriteFileAtomically(const std::string& name, const std::string&
   const ActiveTemporary in_use(path_ + "/" + temporary);
   // Temporaries of this file left by processes that died (a killed report).
   if (DIR* listing = ::fdopendir(::dup(fd_))) {
+    ::rewinddir(listing);  // the copy shares the folder's read offset
     while (const dirent* entry = ::readdir(listing)) {
       const std::string other = entry->d_name;
       if (other.compare(0, prefix.size(), prefix) == 0 &&

@@ -116,14 +116,17 @@ class ReportCommandTest : public ::testing::Test {
   const fs::path directory_ = temp_.path();
 };
 
-// The data block of the page: {"file.csv": [rows...]}.
-JsonValue EmbeddedData(const std::string& html) {
-  const std::string open = "<script type=\"application/json\" id=\"report-data\">";
+// The JSON block `id` of the page.
+JsonValue EmbeddedJson(const std::string& html, const std::string& id) {
+  const std::string open = "<script type=\"application/json\" id=\"" + id + "\">";
   const std::size_t start = html.find(open);
   EXPECT_NE(start, std::string::npos);
   const std::size_t end = html.find("</script>", start);
-  return ParseJson(html.substr(start + open.size(), end - start - open.size()), "report-data");
+  return ParseJson(html.substr(start + open.size(), end - start - open.size()), id);
 }
+
+// The data block of the page: {"file.csv": [rows...]}.
+JsonValue EmbeddedData(const std::string& html) { return EmbeddedJson(html, "report-data"); }
 
 void ExpectDataEqualsCsvs(const fs::path& folder) {
   const JsonValue data = EmbeddedData(ReadWholeFile(folder / "report.html"));
@@ -268,13 +271,7 @@ TEST_F(ReportCommandTest, BadFoldersExitTwoNamingFileAndLineAndWriteNothing) {
 }
 
 // The chart specs of the page, as report.html carries them.
-JsonValue EmbeddedCharts(const std::string& html) {
-  const std::string open = "<script type=\"application/json\" id=\"report-charts\">";
-  const std::size_t start = html.find(open);
-  EXPECT_NE(start, std::string::npos);
-  const std::size_t end = html.find("</script>", start);
-  return ParseJson(html.substr(start + open.size(), end - start - open.size()), "report-charts");
-}
+JsonValue EmbeddedCharts(const std::string& html) { return EmbeddedJson(html, "report-charts"); }
 
 // Every "field" a spec names (and the names it makes with "as", and the
 // keys of its inline values, which it may name too).
