@@ -111,7 +111,8 @@ QuantileDifference PairedQuantileDifference(const std::vector<double>& x,
 
 std::vector<QuantileDifference> PairedQuantileDifferences(
     const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& ps,
-    int resamples, double confidence, std::uint64_t seed, int cluster_size, bool with_unpaired) {
+    int resamples, double confidence, std::uint64_t seed, int cluster_size, bool with_unpaired,
+    const std::atomic<bool>* interrupt) {
   Check(x.size() == y.size(), "x.size() == y.size()");
   Check(!x.empty(), "at least one pair");
   Check(cluster_size >= 1 && x.size() % static_cast<std::size_t>(cluster_size) == 0,
@@ -147,6 +148,7 @@ std::vector<QuantileDifference> PairedQuantileDifferences(
   std::vector<double> xs, ys;
 #pragma omp parallel for schedule(dynamic, 4) firstprivate(xs, ys)
   for (int r = 0; r < resamples; ++r) {
+    if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) continue;
     const std::size_t at = static_cast<std::size_t>(r);
     RandomStream stream(seed, kPairedBootstrapStreamId, static_cast<std::uint64_t>(r));
     // Paired: one cluster index per draw for both variants.

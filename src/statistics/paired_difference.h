@@ -8,6 +8,8 @@
 // variances and correlation rho the standard error shrinks by sqrt(1 - rho).
 #pragma once
 
+#include <atomic>
+
 #include <cstdint>
 #include <vector>
 
@@ -112,11 +114,11 @@ QuantileDifference PairedQuantileDifference(const std::vector<double>& x,
 // paired ones): about a quarter of the work of one call per p. The unpaired
 // intervals are computed only `with_unpaired` (else left 0); they draw after
 // the paired ones, from the same stream. Same preconditions, for every p.
-std::vector<QuantileDifference> PairedQuantileDifferences(const std::vector<double>& x,
-                                                          const std::vector<double>& y,
-                                                          const std::vector<double>& ps,
-                                                          int resamples, double confidence,
-                                                          std::uint64_t seed, int cluster_size = 1,
-                                                          bool with_unpaired = false);
+// Once `*interrupt` is set the remaining replicates are skipped: the caller
+// checks the flag and discards the result (it is not an interval then).
+std::vector<QuantileDifference> PairedQuantileDifferences(
+    const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& ps,
+    int resamples, double confidence, std::uint64_t seed, int cluster_size = 1,
+    bool with_unpaired = false, const std::atomic<bool>* interrupt = nullptr);
 
 }  // namespace posebudget

@@ -1,6 +1,7 @@
 #include "study/scenario_study.h"
 
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -22,11 +23,6 @@ std::vector<HoleValue> ScenarioValues(const std::vector<Metric>& metrics, const 
   values.push_back(Corrections());
   return values;
 }
-
-struct ScenarioRun {
-  Study study;
-  VariantResult result;
-};
 
 double Pct(std::int64_t part, std::int64_t whole) {
   return whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0;
@@ -93,183 +89,267 @@ std::int64_t ScenarioSamples(const Study& study) {
   return static_cast<std::int64_t>(study.scenarios.variants.size()) * study.samples;
 }
 
+namespace {
+
+// One scenario against the reference (the first): the scenario-wide paired
+// figures, and the conformance of the holes accepted at the first look (no
+// correction) and of those the loop corrected (what the stop rule does to
+// the yield).
+struct ScenarioComparison {
+  PairedComparison conformance, iterations;
+  double first_look_pct = 0.0, corrected_pct = 0.0;
+};
+
+ScenarioComparison CompareScenario(const VariantResult& reference, const VariantResult& run,
+                                   int holes, double confidence, std::size_t conforming_value,
+                                   std::size_t corrections_value) {
+  ScenarioComparison c;
+  c.conformance = PairedMeanDifference(reference.values[conforming_value],
+                                       run.values[conforming_value], holes, confidence);
+  c.iterations = PairedMeanDifference(reference.values[corrections_value],
+                                      run.values[corrections_value], holes, confidence);
+  const std::vector<double>& conforming = run.values[conforming_value];
+  const std::vector<double>& corrections = run.values[corrections_value];
+  std::int64_t n[2] = {0, 0};
+  double sum[2] = {0.0, 0.0};
+  for (std::size_t i = 0; i < corrections.size(); ++i) {
+    if (std::isnan(corrections[i])) continue;  // not drilled
+    const int corrected = corrections[i] > 0 ? 1 : 0;
+    ++n[corrected];
+    sum[corrected] += conforming[i];
+  }
+  c.first_look_pct = n[0] > 0 ? sum[0] / static_cast<double>(n[0]) : 0.0;
+  c.corrected_pct = n[1] > 0 ? sum[1] / static_cast<double>(n[1]) : 0.0;
+  return c;
+}
+
+// scenarios.csv, scenario_holes.csv and the terminal summary, written one
+// scenario at a time: only the reference's run and the current one are
+// held, so memory does not grow with the number of scenarios.
+class ScenarioTables {
+ public:
+  ScenarioTables(const Study& study, StudyProgress& progress)
+      : study_(study),
+        settings_(study.scenarios),
+        holes_(static_cast<int>(study.cell.workpiece.drill_holes.size())),
+        progress_(progress),
+        scenarios_(scenarios_csv_),
+        hole_rows_(holes_csv_) {
+    WriteHeaders();
+  }
+  // Adds scenario s (s = 0: the reference itself). Throws StudyInterrupted
+  // when an interrupt comes during its bootstrap.
+  void Add(std::size_t s, const VariantResult& reference, const VariantResult& run);
+  std::string scenarios_csv() const { return scenarios_csv_.str(); }
+  std::string holes_csv() const { return holes_csv_.str(); }
+  std::string summary_lines() const { return summary_.str(); }
+
+ private:
+  void WriteHeaders();
+  void WriteMetricRow(std::size_t s, std::size_t m, const VariantResult& reference,
+                      const VariantResult& run, const ScenarioComparison& c,
+                      std::vector<QuantileDifference>* first_p95);
+  void WriteHoleRows(std::size_t s, const RunStatistics& st);
+  void WriteSummaryLine(std::size_t s, const RunStatistics& st, const ScenarioComparison& c,
+                        const std::vector<QuantileDifference>& first_p95);
+
+  const Study& study_;
+  const ScenarioSettings& settings_;
+  const int holes_;
+  StudyProgress& progress_;
+  std::ostringstream scenarios_csv_, holes_csv_, summary_;
+  CsvWriter scenarios_, hole_rows_;
+};
+
+void ScenarioTables::WriteHeaders() {
+  std::vector<std::string> header = {"scenario", "metric", "unit", "n"};
+  for (const char* name : {"mean", "p95", "p99"}) AddEstimateColumns(&header, name);
+  header.insert(header.end(), {"max", "spec_limit"});
+  AddEstimateColumns(&header, "conformance_pct");
+  header.insert(header.end(), {"open_loop_p50", "open_loop_p95"});
+  for (const char* name : {"p95_diff", "p99_diff"}) AddEstimateColumns(&header, name);
+  for (const char* name : {"holes_conformance_pct", "holes_conformance_diff_pct",
+                           "mean_iterations", "mean_iterations_diff"}) {
+    AddEstimateColumns(&header, name);
+  }
+  header.insert(header.end(), {"first_look_pct", "first_look_conformance_pct",
+                               "corrected_conformance_pct", "not_converged_pct", "u_flags"});
+  scenarios_.Header(header);
+  std::vector<std::string> holes_header = {"scenario", "hole_id", "x_mm", "y_mm", "z_mm"};
+  for (const Metric m : settings_.metrics) {
+    holes_header.push_back(std::string(MetricName(m)) + "_p95_" + MetricUnit(m));
+  }
+  for (const char* c : {"conformance_pct", "mean_iterations", "not_converged_pct"}) {
+    holes_header.push_back(c);
+  }
+  hole_rows_.Header(holes_header);
+}
+
+void ScenarioTables::Add(std::size_t s, const VariantResult& reference, const VariantResult& run) {
+  const std::size_t metrics = settings_.metrics.size();
+  const ScenarioComparison c = CompareScenario(reference, run, holes_, settings_.confidence,
+                                               metrics, metrics + 1);
+  std::vector<QuantileDifference> first_p95;
+  for (std::size_t m = 0; m < metrics; ++m) {
+    WriteMetricRow(s, m, reference, run, c, &first_p95);
+  }
+  WriteHoleRows(s, run.statistics);
+  WriteSummaryLine(s, run.statistics, c, first_p95);
+}
+
+void ScenarioTables::WriteMetricRow(std::size_t s, std::size_t m, const VariantResult& reference,
+                                    const VariantResult& run, const ScenarioComparison& c,
+                                    std::vector<QuantileDifference>* first_p95) {
+  CsvWriter& csv = scenarios_;
+  const UncertaintySettings& unc = study_.uncertainty;
+  const RunStatistics& st = run.statistics;
+  const HoleCounts counts = st.PanelCounts();
+  const Metric metric = settings_.metrics[m];
+  const MetricStatistics& stat = st.Panel(Stage::kCompensated, metric);
+  const MetricStatistics& open = st.Panel(Stage::kOpenLoop, metric);
+  std::vector<std::string> flags;
+  csv.Text(settings_.variants[s].name).Text(MetricName(metric)).Text(MetricUnit(metric));
+  csv.Integer(stat.count());
+  if (stat.count() == 0) {
+    for (int k = 0; k < 3 * 4 + 1; ++k) csv.Empty();
+  } else {
+    WritePanelMeanAndQuantiles(csv, st, metric, unc, &flags);
+    csv.Number(stat.moments().Max());
+  }
+  if (const auto limit = stat.spec_limit()) {
+    csv.Number(*limit);
+  } else {
+    csv.Empty();
+  }
+  if (stat.ConformancePct()) {
+    WriteEstimate(csv, PanelConformancePct(st, Stage::kCompensated, metric, unc.confidence), 0.0,
+                  unc, "conformance_pct", &flags);
+  } else {
+    csv.Empty().Empty().Empty().Empty();
+  }
+  if (open.count() == 0) {
+    csv.Empty().Empty();
+  } else {
+    WriteQuantile(csv, open, 0.50);
+    WriteQuantile(csv, open, 0.95);
+  }
+  const bool comparable =
+      stat.count() > 0 && reference.statistics.Panel(Stage::kCompensated, metric).count() > 0;
+  // Per (sample, hole) values, bootstrapped by whole samples (u: the
+  // replicates' sd); the reference against itself is exactly 0.
+  std::vector<QuantileDifference> d(2);
+  if (comparable && s > 0) {
+    progress_.Phase("paired bootstrap: scenario " + std::to_string(s + 1) + " of " +
+                    std::to_string(settings_.variants.size()) + ", " +
+                    std::to_string(settings_.bootstrap_resamples) + " resamples");
+    d = PairedQuantileDifferences(reference.values[m], run.values[m], {0.95, 0.99},
+                                  settings_.bootstrap_resamples, settings_.confidence,
+                                  study_.seed, holes_, /*with_unpaired=*/false,
+                                  progress_.interrupt());
+    progress_.ThrowIfInterrupted();
+  }
+  if (comparable && first_p95->empty()) first_p95->push_back(d[0]);
+  for (std::size_t q = 0; q < d.size(); ++q) {
+    if (comparable) {
+      WriteEstimate(csv, DifferenceEstimate(d[q]), 0.0, unc, q == 0 ? "p95_diff" : "p99_diff",
+                    &flags);
+    } else {
+      csv.Empty().Empty().Empty().Empty();
+    }
+  }
+  WriteEstimate(csv, HolesConformancePct(st, unc.confidence), 0.0, unc, "holes_conformance_pct",
+                &flags);
+  WriteEstimate(csv, DifferenceEstimate(c.conformance.paired), 0.0, unc,
+                "holes_conformance_diff_pct", &flags);
+  WriteEstimate(csv, MeanIterations(st, unc.confidence), 0.0, unc, "mean_iterations", &flags);
+  WriteEstimate(csv, DifferenceEstimate(c.iterations.paired), 0.0, unc, "mean_iterations_diff",
+                &flags);
+  csv.Number(Pct(st.converged_after().empty() ? 0 : st.converged_after()[0], counts.attempts));
+  csv.Number(c.first_look_pct).Number(c.corrected_pct);
+  csv.Number(Pct(counts.not_converged, counts.attempts));
+  WriteFlags(csv, flags);
+  csv.EndRow();
+}
+
+void ScenarioTables::WriteHoleRows(std::size_t s, const RunStatistics& st) {
+  CsvWriter& csv = hole_rows_;
+  for (int h = 0; h < holes_; ++h) {
+    const DrillHole& hole = study_.cell.workpiece.drill_holes[static_cast<std::size_t>(h)];
+    const Vec3 p = hole.o_T_h.translation();
+    csv.Text(settings_.variants[s].name).Text(hole.id).Number(p.x()).Number(p.y()).Number(p.z());
+    for (const Metric m : settings_.metrics) {
+      const MetricStatistics& stat = st.Hole(h, m);
+      if (stat.count() > 0) {
+        WriteQuantile(csv, stat, 0.95);
+      } else {
+        csv.Empty();
+      }
+    }
+    const HoleCounts& c = st.Counts(h);
+    csv.Number(Pct(c.conforming, c.attempts));
+    csv.Number(c.drilled > 0 ? static_cast<double>(c.corrections) / static_cast<double>(c.drilled)
+                             : 0.0);
+    csv.Number(Pct(c.not_converged, c.attempts));
+    csv.EndRow();
+  }
+}
+
+void ScenarioTables::WriteSummaryLine(std::size_t s, const RunStatistics& st,
+                                      const ScenarioComparison& c,
+                                      const std::vector<QuantileDifference>& first_p95) {
+  std::ostringstream& summary = summary_;
+  const HoleCounts counts = st.PanelCounts();
+  const double iterations =
+      counts.drilled > 0 ? static_cast<double>(counts.corrections) / counts.drilled : 0.0;
+  summary << "  " << settings_.variants[s].name << ": "
+          << FormatFixed(Pct(counts.conforming, counts.attempts), 2) << " %";
+  const auto interval = [&](const DifferenceInterval& d, int decimals) {
+    summary << " (" << Signed(d.estimate, decimals) << " [" << FormatFixed(d.ci_lo, decimals)
+            << ", " << FormatFixed(d.ci_hi, decimals) << "])";
+  };
+  if (s > 0) interval(c.conformance.paired, 2);
+  summary << ", " << FormatFixed(iterations, 3) << " corrections";
+  if (s > 0) interval(c.iterations.paired, 3);
+  const Metric first = settings_.metrics.front();
+  const MetricStatistics& stat = st.Panel(Stage::kCompensated, first);
+  if (stat.count() > 0) {
+    summary << ", p95 " << FormatFixed(stat.Quantile(0.95), 4);
+    if (s > 0 && !first_p95.empty()) {
+      const QuantileDifference& d = first_p95[0];
+      summary << " (" << Signed(d.estimate, 4) << " [" << FormatFixed(d.ci_lo, 4) << ", "
+              << FormatFixed(d.ci_hi, 4) << "])";
+    }
+  }
+  summary << "\n";
+}
+
+}  // namespace
+
 StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options) {
   const ScenarioSettings& settings = study.scenarios;
   StudyProgress progress(options, ScenarioSamples(study));
-  const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
-  const std::size_t metrics = settings.metrics.size();
-  const std::size_t conforming_value = metrics, corrections_value = metrics + 1;
-
-  std::vector<ScenarioRun> runs;
-  for (std::size_t s = 0; s < settings.variants.size(); ++s) {  // throws if interrupted
-    Study variant = ReadScenarioStudy(study, s);
+  ScenarioTables tables(study, progress);
+  // Scenario by scenario, each read and run when its turn comes (throws if
+  // interrupted); the reference's run is kept for every comparison and for
+  // the usual reports, every other one is dropped once its rows are written.
+  std::optional<VariantResult> reference;
+  for (std::size_t s = 0; s < settings.variants.size(); ++s) {
+    const Study variant = ReadScenarioStudy(study, s);
     VariantResult result = RunStudyVariant(variant, study.samples,
                                            ScenarioValues(settings.metrics, variant), progress);
-    runs.push_back(ScenarioRun{std::move(variant), std::move(result)});
+    if (s == 0) reference.emplace(std::move(result));
+    tables.Add(s, *reference, s == 0 ? *reference : result);
   }
   StudyOutcome outcome;
   outcome.samples_done = progress.done();
   outcome.samples_total = progress.total();
 
-  const double confidence = settings.confidence;
-  const int resamples = settings.bootstrap_resamples;
-  // Scenario-wide paired figures against the first scenario.
-  std::vector<PairedComparison> conformance_diff, iterations_diff;
-  for (const ScenarioRun& run : runs) {
-    conformance_diff.push_back(PairedMeanDifference(runs[0].result.values[conforming_value],
-                                                    run.result.values[conforming_value], holes,
-                                                    confidence));
-    iterations_diff.push_back(PairedMeanDifference(runs[0].result.values[corrections_value],
-                                                   run.result.values[corrections_value], holes,
-                                                   confidence));
-  }
-  // Conformance of the holes accepted at the first look (no correction)
-  // and of those the loop corrected: what the stop rule does to the yield.
-  struct Split {
-    double first_look_pct = 0.0, corrected_pct = 0.0;
-  };
-  std::vector<Split> split;
-  for (const ScenarioRun& run : runs) {
-    const std::vector<double>& conforming = run.result.values[conforming_value];
-    const std::vector<double>& corrections = run.result.values[corrections_value];
-    std::int64_t n[2] = {0, 0};
-    double sum[2] = {0.0, 0.0};
-    for (std::size_t i = 0; i < corrections.size(); ++i) {
-      if (std::isnan(corrections[i])) continue;  // not drilled
-      const int corrected = corrections[i] > 0 ? 1 : 0;
-      ++n[corrected];
-      sum[corrected] += conforming[i];
-    }
-    split.push_back({n[0] > 0 ? sum[0] / static_cast<double>(n[0]) : 0.0,
-                     n[1] > 0 ? sum[1] / static_cast<double>(n[1]) : 0.0});
-  }
-  std::vector<std::vector<QuantileDifference>> p95_diff(runs.size());
-  std::ostringstream scenarios_csv, holes_csv;
-  {
-    CsvWriter csv(scenarios_csv);
-    std::vector<std::string> header = {"scenario", "metric", "unit", "n"};
-    for (const char* name : {"mean", "p95", "p99"}) AddEstimateColumns(&header, name);
-    header.insert(header.end(), {"max", "spec_limit"});
-    AddEstimateColumns(&header, "conformance_pct");
-    header.insert(header.end(), {"open_loop_p50", "open_loop_p95"});
-    for (const char* name : {"p95_diff", "p99_diff"}) AddEstimateColumns(&header, name);
-    for (const char* name : {"holes_conformance_pct", "holes_conformance_diff_pct",
-                             "mean_iterations", "mean_iterations_diff"}) {
-      AddEstimateColumns(&header, name);
-    }
-    header.insert(header.end(), {"first_look_pct", "first_look_conformance_pct",
-                                 "corrected_conformance_pct", "not_converged_pct", "u_flags"});
-    csv.Header(header);
-    const UncertaintySettings& unc = study.uncertainty;
-    for (std::size_t s = 0; s < runs.size(); ++s) {
-      const RunStatistics& st = runs[s].result.statistics;
-      const HoleCounts counts = st.PanelCounts();
-      for (std::size_t m = 0; m < metrics; ++m) {
-        const Metric metric = settings.metrics[m];
-        const MetricStatistics& stat = st.Panel(Stage::kCompensated, metric);
-        const MetricStatistics& open = st.Panel(Stage::kOpenLoop, metric);
-        std::vector<std::string> flags;
-        csv.Text(settings.variants[s].name).Text(MetricName(metric)).Text(MetricUnit(metric));
-        csv.Integer(stat.count());
-        if (stat.count() == 0) {
-          for (int k = 0; k < 3 * 4 + 1; ++k) csv.Empty();
-        } else {
-          WritePanelMeanAndQuantiles(csv, st, metric, unc, &flags);
-          csv.Number(stat.moments().Max());
-        }
-        if (const auto limit = stat.spec_limit()) {
-          csv.Number(*limit);
-        } else {
-          csv.Empty();
-        }
-        if (stat.ConformancePct()) {
-          WriteEstimate(csv, PanelConformancePct(st, Stage::kCompensated, metric, unc.confidence),
-                        0.0, unc, "conformance_pct", &flags);
-        } else {
-          csv.Empty().Empty().Empty().Empty();
-        }
-        if (open.count() == 0) {
-          csv.Empty().Empty();
-        } else {
-          WriteQuantile(csv, open, 0.50);
-          WriteQuantile(csv, open, 0.95);
-        }
-        const bool comparable =
-            stat.count() > 0 &&
-            runs[0].result.statistics.Panel(Stage::kCompensated, metric).count() > 0;
-        // Per (sample, hole) values, bootstrapped by whole samples (u: the
-        // replicates' sd); the reference against itself is exactly 0.
-        std::vector<QuantileDifference> d(2);
-        if (comparable && s > 0) {
-          d = PairedQuantileDifferences(runs[0].result.values[m], runs[s].result.values[m],
-                                        {0.95, 0.99}, resamples, confidence, study.seed, holes);
-        }
-        if (comparable) p95_diff[s].push_back(d[0]);
-        for (std::size_t q = 0; q < d.size(); ++q) {
-          if (comparable) {
-            WriteEstimate(csv, DifferenceEstimate(d[q]), 0.0, unc, q == 0 ? "p95_diff" : "p99_diff",
-                          &flags);
-          } else {
-            csv.Empty().Empty().Empty().Empty();
-          }
-        }
-        WriteEstimate(csv, HolesConformancePct(st, unc.confidence), 0.0, unc,
-                      "holes_conformance_pct", &flags);
-        WriteEstimate(csv, DifferenceEstimate(conformance_diff[s].paired), 0.0, unc,
-                      "holes_conformance_diff_pct", &flags);
-        WriteEstimate(csv, MeanIterations(st, unc.confidence), 0.0, unc, "mean_iterations", &flags);
-        WriteEstimate(csv, DifferenceEstimate(iterations_diff[s].paired), 0.0, unc,
-                      "mean_iterations_diff", &flags);
-        csv.Number(
-            Pct(st.converged_after().empty() ? 0 : st.converged_after()[0], counts.attempts));
-        csv.Number(split[s].first_look_pct).Number(split[s].corrected_pct);
-        csv.Number(Pct(counts.not_converged, counts.attempts));
-        WriteFlags(csv, flags);
-        csv.EndRow();
-      }
-    }
-  }
-  {
-    CsvWriter csv(holes_csv);
-    std::vector<std::string> header = {"scenario", "hole_id", "x_mm", "y_mm", "z_mm"};
-    for (const Metric m : settings.metrics) {
-      header.push_back(std::string(MetricName(m)) + "_p95_" + MetricUnit(m));
-    }
-    for (const char* c : {"conformance_pct", "mean_iterations", "not_converged_pct"}) {
-      header.push_back(c);
-    }
-    csv.Header(header);
-    for (std::size_t s = 0; s < runs.size(); ++s) {
-      const RunStatistics& st = runs[s].result.statistics;
-      for (int h = 0; h < holes; ++h) {
-        const DrillHole& hole = study.cell.workpiece.drill_holes[static_cast<std::size_t>(h)];
-        const Vec3 p = hole.o_T_h.translation();
-        csv.Text(settings.variants[s].name).Text(hole.id).Number(p.x()).Number(p.y()).Number(p.z());
-        for (const Metric m : settings.metrics) {
-          const MetricStatistics& stat = st.Hole(h, m);
-          if (stat.count() > 0) {
-            WriteQuantile(csv, stat, 0.95);
-          } else {
-            csv.Empty();
-          }
-        }
-        const HoleCounts& c = st.Counts(h);
-        csv.Number(Pct(c.conforming, c.attempts));
-        csv.Number(c.drilled > 0
-                       ? static_cast<double>(c.corrections) / static_cast<double>(c.drilled)
-                       : 0.0);
-        csv.Number(Pct(c.not_converged, c.attempts));
-        csv.EndRow();
-      }
-    }
-  }
-
   ReportWriter writer(study, options.output_directory, options.write_html);
-  writer.Open("scenarios.csv") << scenarios_csv.str();
-  writer.Open("scenario_holes.csv") << holes_csv.str();
+  writer.Open("scenarios.csv") << tables.scenarios_csv();
+  writer.Open("scenario_holes.csv") << tables.holes_csv();
   // The usual reports are those of the first (reference) scenario.
-  writer.WriteRunReports(runs[0].result.statistics);
-  writer.Commit(progress.Total(), &runs[0].result.statistics);
+  writer.WriteRunReports(reference->statistics);
+  writer.Commit(progress.Total(), &reference->statistics);
   outcome.directory = writer.directory();
   outcome.reports = writer.names();
 
@@ -278,33 +358,9 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
   const Metric first = settings.metrics.front();
   summary << "holes within every limit, mean corrections per hole, panel p95 of "
           << MetricName(first) << " (" << MetricUnit(first) << "); paired differences to '"
-          << settings.variants[0].name << "' with " << FormatNumber(100 * confidence)
-          << " % intervals:\n";
-  for (std::size_t s = 0; s < runs.size(); ++s) {
-    const RunStatistics& st = runs[s].result.statistics;
-    const HoleCounts counts = st.PanelCounts();
-    const double iterations =
-        counts.drilled > 0 ? static_cast<double>(counts.corrections) / counts.drilled : 0.0;
-    summary << "  " << settings.variants[s].name << ": "
-            << FormatFixed(Pct(counts.conforming, counts.attempts), 2) << " %";
-    const auto interval = [&](const DifferenceInterval& d, int decimals) {
-      summary << " (" << Signed(d.estimate, decimals) << " [" << FormatFixed(d.ci_lo, decimals)
-              << ", " << FormatFixed(d.ci_hi, decimals) << "])";
-    };
-    if (s > 0) interval(conformance_diff[s].paired, 2);
-    summary << ", " << FormatFixed(iterations, 3) << " corrections";
-    if (s > 0) interval(iterations_diff[s].paired, 3);
-    const MetricStatistics& stat = st.Panel(Stage::kCompensated, first);
-    if (stat.count() > 0) {
-      summary << ", p95 " << FormatFixed(stat.Quantile(0.95), 4);
-      if (s > 0 && !p95_diff[s].empty()) {
-        const QuantileDifference& d = p95_diff[s][0];
-        summary << " (" << Signed(d.estimate, 4) << " [" << FormatFixed(d.ci_lo, 4) << ", "
-                << FormatFixed(d.ci_hi, 4) << "])";
-      }
-    }
-    summary << "\n";
-  }
+          << settings.variants[0].name << "' with " << FormatNumber(100 * settings.confidence)
+          << " % intervals:\n"
+          << tables.summary_lines();
   outcome.summary = summary.str();
   return outcome;
 }

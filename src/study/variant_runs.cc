@@ -96,6 +96,14 @@ void StudyProgress::Finished(const RunSummary& run) {
   if (interrupted_) throw StudyInterrupted{done_, total_};
 }
 
+void StudyProgress::ThrowIfInterrupted() {
+  if (options_.interrupt != nullptr && options_.interrupt->load()) {
+    interrupted_ = true;
+    total_run_.interrupted = true;
+    throw StudyInterrupted{done_, total_};
+  }
+}
+
 namespace {
 
 class VariantSink : public StatisticsSink {

@@ -58,6 +58,14 @@ class StudyProgress {
       : options_(options), total_(total) {}
   RunControl Control();
   void Finished(const RunSummary& run);
+  // For work between the runs (a bootstrap, a search): the interrupt flag
+  // (may be null), and a throw of StudyInterrupted once it is set.
+  const std::atomic<bool>* interrupt() const { return options_.interrupt; }
+  void ThrowIfInterrupted();
+  // Passes `what` to the options' phase report, if any.
+  void Phase(const std::string& what) const {
+    if (options_.phase) options_.phase(what);
+  }
   std::int64_t done() const { return done_; }
   std::int64_t total() const { return total_; }
   void AddToTotal(std::int64_t more) { total_ += more; }
