@@ -51,13 +51,32 @@ void ProgressLine::Update(std::int64_t done, std::int64_t total) {
   if (mode_ == Mode::kOff) return;
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  Print(Text(done, total, elapsed_s), /*throttle_terminal=*/false);
+}
+
+void ProgressLine::Phase(const std::string& what) {
+  if (mode_ == Mode::kOff) return;
+  // A new phase (its words before the first ':') shows at once on a
+  // terminal and with --progress, whatever the pace: a phase may call only
+  // once before a long stretch of work.
+  const std::string phase = what.substr(0, what.find(':'));
+  if (phase != phase_ && (mode_ == Mode::kTerminal || forced_)) last_print_s_ = -1e9;
+  phase_ = phase;
+  Print(what, /*throttle_terminal=*/true);
+}
+
+void ProgressLine::Print(const std::string& text, bool throttle_terminal) {
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double interval_s =
+      mode_ == Mode::kTerminal ? (throttle_terminal ? kTerminalInterval_s : 0.0) : interval_s_;
+  if (interval_s > 0.0 && elapsed_s - last_print_s_ < interval_s) return;
+  last_print_s_ = elapsed_s;
   if (mode_ == Mode::kTerminal) {
-    std::fprintf(stderr, "\r%-76s", Text(done, total, elapsed_s).c_str());
+    std::fprintf(stderr, "\r%-76s", text.c_str());
     drawn_ = true;
   } else {
-    if (elapsed_s - last_print_s_ < interval_s_) return;
-    last_print_s_ = elapsed_s;
-    std::fprintf(stderr, "%s\n", Text(done, total, elapsed_s).c_str());
+    std::fprintf(stderr, "%s\n", text.c_str());
   }
   std::fflush(stderr);
 }

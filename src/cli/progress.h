@@ -19,6 +19,7 @@ class ProgressLine {
   enum class Mode { kOff, kTerminal, kLog };
   static constexpr double kLogInterval_s = 5.0;
   static constexpr double kForcedInterval_s = 1.0;
+  static constexpr double kTerminalInterval_s = 0.25;
 
   // `samples`: the study's samples (per run).
   ProgressLine(std::int64_t samples, bool quiet, bool forced);
@@ -27,12 +28,20 @@ class ProgressLine {
   // `done` and `total`: sample-runs so far and in all (the total of a sweep
   // shrinks when its bisection needs fewer runs than budgeted).
   void Update(std::int64_t done, std::int64_t total);
+  // A phase that is not sampling (a search, a bootstrap): `what` in place
+  // of the sample count, at the same pace as Update (a terminal: at most
+  // kTerminalInterval_s apart); the first line of a new phase (the words
+  // before its first ':') at once on a terminal and with --progress.
+  void Phase(const std::string& what);
   // Clears a terminal line (call before printing anything else).
   void Finish();
   bool active() const { return mode_ != Mode::kOff; }
 
  private:
   std::string Text(std::int64_t done, std::int64_t total, double elapsed_s) const;
+  // Prints `text` as the line now, if the mode's interval has passed (the
+  // terminal's is shorter).
+  void Print(const std::string& text, bool throttle_terminal);
 
   std::int64_t samples_;
   Mode mode_;
@@ -41,6 +50,7 @@ class ProgressLine {
   bool forced_ = false;
   double last_print_s_ = 0.0;
   bool drawn_ = false;
+  std::string phase_;  // of the last Phase call
 };
 
 // "1 thread", "2 threads".

@@ -22,6 +22,13 @@ constexpr double kPolishMarginMm = 20.0;
 
 std::string HoleId(int i) { return "R" + std::to_string(i + 1); }
 
+bool Interrupted(const SearchControl& control) {
+  return control.interrupt != nullptr && control.interrupt->load(std::memory_order_relaxed);
+}
+
+// Thrown by the exchange's evaluation once the interrupt is set.
+struct ExchangeStopped {};
+
 // The continuous problem as NLopt sees it: x = [u1, v1, ..., uk, vk].
 struct ContinuousProblem {
   const LayoutObjective* objective = nullptr;
@@ -30,7 +37,22 @@ struct ContinuousProblem {
   PointSet drill_holes;
   int k = 0;
   std::int64_t evaluations = 0;
+  const SearchControl* control = nullptr;
+  int start = 0, starts = 0;
   std::vector<Vec3> positions, normals;
+
+  // One more objective evaluation: reports progress now and then, and stops
+  // NLopt (its forced stop, which optimize() reports as FORCED_STOP) once
+  // the interrupt is set.
+  void Count() {
+    ++evaluations;
+    if (control->interrupt != nullptr && control->interrupt->load(std::memory_order_relaxed)) {
+      throw nlopt::forced_stop();
+    }
+    if (control->progress && evaluations % kSearchProgressEvery == 0) {
+      control->progress(start, starts, evaluations);
+    }
+  }
 
   // The epigraph form: every constraint at the last point (the 3k above,
   // then each drill hole's RMS), and which of them the polish sees.
@@ -86,7 +108,7 @@ struct ContinuousProblem {
 double ObjectiveThunk(unsigned, const double* x, double*, void* data) {
   auto* p = static_cast<ContinuousProblem*>(data);
   p->Map(x);
-  ++p->evaluations;
+  p->Count();
   return p->objective->Evaluate(p->positions, p->normals);
 }
 
@@ -117,7 +139,7 @@ double EpigraphObjectiveThunk(unsigned n, const double* x, double*, void*) { ret
 // Every constraint at x into p->all_g (one objective evaluation).
 void AllConstraints(ContinuousProblem* p, const double* x) {
   p->Constraints(x, p->all_g.data());
-  ++p->evaluations;
+  p->Count();
   double* rms = p->all_g.data() + p->ConstraintCount();
   if (!p->objective->HoleRms(p->positions, p->normals, rms)) {
     std::fill(rms, rms + p->objective->hole_count(), kDegenerateLayoutObjective);
@@ -203,6 +225,11 @@ std::string NloptStatusText(int result, bool* converged) {
   }
 }
 
+std::int64_t PlannedEvaluations(const SearchBudget& budget) {
+  return static_cast<std::int64_t>(budget.starts) *
+         (static_cast<std::int64_t>(budget.global_evaluations) + budget.local_evaluations);
+}
+
 bool SameLayout(const std::vector<ReferenceHole>& a, const std::vector<ReferenceHole>& b,
                 double tolerance_mm) {
   if (a.size() != b.size()) return false;
@@ -219,7 +246,7 @@ bool SameLayout(const std::vector<ReferenceHole>& a, const std::vector<Reference
 SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
                                       const WorkpieceSurface& surface,
                                       const std::vector<SurfaceZone>& zones, int k,
-                                      const SearchBudget& budget) {
+                                      const SearchBudget& budget, const SearchControl& control) {
   if (zones.empty() || k < 3)
     throw std::invalid_argument("SearchContinuousLayouts: no zone or k < 3");
   const auto start_time = std::chrono::steady_clock::now();
@@ -227,6 +254,8 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
   problem.objective = &objective;
   problem.surface = &surface;
   problem.zones = &zones;
+  problem.control = &control;
+  problem.starts = budget.starts;
   problem.drill_holes = objective.drill_positions();
   problem.k = k;
   problem.positions.resize(static_cast<std::size_t>(k));
@@ -255,7 +284,9 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
   std::vector<double> g(tolerances.size());
 
   SearchOutcome outcome;
-  for (int s = 0; s < budget.starts; ++s) {
+  for (int s = 0; s < budget.starts && !Interrupted(control); ++s) {
+    problem.start = s;
+    if (control.progress) control.progress(s, budget.starts, problem.evaluations);
     // A start inside the zones: each hole uniform in the box, redrawn until
     // it falls in a zone (the local search sees to the keep-outs).
     RandomStream stream(budget.seed, kLayoutSearchStreamId, static_cast<std::uint64_t>(k),
@@ -404,6 +435,7 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
     outcome.layouts.push_back(std::move(found));
   }
   SortAndDeduplicate(&outcome.layouts);
+  outcome.interrupted = Interrupted(control);
   outcome.evaluations = problem.evaluations;
   outcome.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -412,7 +444,8 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
 
 SearchOutcome ExchangeSearch(const LayoutObjective& objective,
                              const std::vector<LayoutCandidate>& candidates, int k,
-                             double spacing_mm, const SearchBudget& budget) {
+                             double spacing_mm, const SearchBudget& budget,
+                             const SearchControl& control) {
   const int n = static_cast<int>(candidates.size());
   if (k < 3 || k > n) throw std::invalid_argument("ExchangeSearch: need 3 <= k <= candidates");
   const auto start_time = std::chrono::steady_clock::now();
@@ -428,6 +461,7 @@ SearchOutcome ExchangeSearch(const LayoutObjective& objective,
   std::vector<Vec3> positions(static_cast<std::size_t>(k));
   std::vector<Mat3> covariances(static_cast<std::size_t>(k));
   std::int64_t evaluations = 0;
+  int current_start = 0;
   auto evaluate = [&](const std::vector<int>& chosen) {
     for (int i = 0; i < k; ++i) {
       positions[static_cast<std::size_t>(i)] =
@@ -435,13 +469,20 @@ SearchOutcome ExchangeSearch(const LayoutObjective& objective,
       covariances[static_cast<std::size_t>(i)] =
           covariance[static_cast<std::size_t>(chosen[static_cast<std::size_t>(i)])];
     }
+    if (Interrupted(control)) throw ExchangeStopped{};
     ++evaluations;
+    if (control.progress && evaluations % kSearchProgressEvery == 0) {
+      control.progress(current_start, budget.starts, evaluations);
+    }
     return objective.EvaluateWithCovariances(positions, covariances);
   };
 
   SearchOutcome outcome;
   constexpr int kMaxPasses = 1000;
+  try {
   for (int s = 0; s < budget.starts; ++s) {
+    current_start = s;
+    if (control.progress) control.progress(s, budget.starts, evaluations);
     RandomStream stream(budget.seed, kLayoutSearchStreamId, static_cast<std::uint64_t>(k),
                         static_cast<std::uint64_t>(s));
     // A random k-subset that keeps the spacing: a shuffled order, taken
@@ -508,6 +549,9 @@ SearchOutcome ExchangeSearch(const LayoutObjective& objective,
     found.objective_mm = current;
     found.feasible = current < kDegenerateLayoutObjective;
     outcome.layouts.push_back(std::move(found));
+  }
+  } catch (const ExchangeStopped&) {
+    outcome.interrupted = true;  // the layouts so far are incomplete
   }
   SortAndDeduplicate(&outcome.layouts);
   outcome.evaluations = evaluations;

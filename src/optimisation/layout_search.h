@@ -20,7 +20,9 @@
 // unchosen one, until no swap improves; several random starts.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,25 @@ struct SearchBudget {
   double position_tolerance_mm = 1e-3;
 };
 
+// What a search answers to while it runs: an interrupt flag (a search that
+// sees it set stops within one objective evaluation: NLopt's forced stop
+// from the objective, or the exchange's next evaluation) and a progress
+// report every kSearchProgressEvery evaluations (and once at each start):
+// (start, starts, evaluations so far).
+struct SearchControl {
+  const std::atomic<bool>* interrupt = nullptr;
+  std::function<void(int, int, std::int64_t)> progress;
+};
+constexpr std::int64_t kSearchProgressEvery = 1000;
+
+// The most objective evaluations a continuous search may plan, over all its
+// k: 1e9 evaluations are already hours (a few us each), so a study that
+// plans more is refused at validation.
+constexpr std::int64_t kMaxSearchEvaluations = 1'000'000'000;
+// The evaluations one k's continuous search plans: starts x (global +
+// local). (The exchange's are bounded by its pass cap.)
+std::int64_t PlannedEvaluations(const SearchBudget& budget);
+
 struct FoundLayout {
   int k = 0;
   std::vector<ReferenceHole> holes;  // ids R1..Rk (continuous) or the candidates'
@@ -60,6 +81,7 @@ struct SearchOutcome {
   std::vector<FoundLayout> layouts;  // distinct layouts, feasible first, best first
   std::int64_t evaluations = 0;      // objective evaluations
   double seconds = 0.0;              // wall time of the search
+  bool interrupted = false;          // stopped by control.interrupt: layouts incomplete
 };
 
 // `zones`: the zones allowed (of surface.zones), non-empty. Throws
@@ -67,7 +89,8 @@ struct SearchOutcome {
 SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
                                       const WorkpieceSurface& surface,
                                       const std::vector<SurfaceZone>& zones, int k,
-                                      const SearchBudget& budget);
+                                      const SearchBudget& budget,
+                                      const SearchControl& control = {});
 
 struct LayoutCandidate {
   std::string id;
@@ -77,7 +100,8 @@ struct LayoutCandidate {
 // Precondition: 3 <= k <= candidates.size().
 SearchOutcome ExchangeSearch(const LayoutObjective& objective,
                              const std::vector<LayoutCandidate>& candidates, int k,
-                             double spacing_mm, const SearchBudget& budget);
+                             double spacing_mm, const SearchBudget& budget,
+                             const SearchControl& control = {});
 
 // NLopt's stop reason in words, and whether it means convergence.
 std::string NloptStatusText(int result, bool* converged);

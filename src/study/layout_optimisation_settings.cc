@@ -59,6 +59,17 @@ void ReadLayoutOptimisation(const ConfigReader& r, const Study& study,
     search(ConfigReader(empty, r.KeyPath("search"),
                         r.resolved() ? &r.resolved()->Set("search", ConfigNode::Map()) : nullptr));
   }
+  if (!r.Has("candidates")) {
+    const std::int64_t planned =
+        PlannedEvaluations(s->search) * static_cast<std::int64_t>(s->k_max - s->k_min + 1);
+    if (planned > kMaxSearchEvaluations) {
+      r.Fail("search", "the search plans " + FormatNumber(static_cast<double>(planned)) +
+                           " objective evaluations (starts x (global_evaluations + "
+                           "local_evaluations) x the k tried), more than the " +
+                           FormatNumber(static_cast<double>(kMaxSearchEvaluations)) +
+                           " allowed (hours of search): lower starts or the evaluations");
+    }
+  }
 
   const std::optional<WorkpieceSurface>& surface = study.workpiece_surface;
   s->discrete = r.Has("candidates");

@@ -70,6 +70,8 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
   const LayoutObjective objective(study.cell.workpiece.drill_holes, StudyReferenceErrorModel(study),
                                   settings.objective, settings.component);
   std::ostringstream summary, warnings;
+  const std::int64_t planned = LayoutOptimisationRuns(study);
+  StudyProgress progress(options, planned * study.samples);
 
   // 1. The first-order search, k by k.
   std::vector<SearchOutcome> searches;
@@ -78,11 +80,19 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
   int chosen_k = settings.k_max;
   bool target_met = false;
   for (int k = settings.k_min; k <= settings.k_max; ++k) {
+    SearchControl control;
+    control.interrupt = progress.interrupt();
+    control.progress = [&progress, k](int start, int starts, std::int64_t done) {
+      progress.Phase("layout search k = " + std::to_string(k) + ": start " +
+                     std::to_string(start + 1) + " of " + std::to_string(starts) + ", " +
+                     std::to_string(done) + " evaluations");
+    };
     SearchOutcome s = settings.discrete
                           ? ExchangeSearch(objective, settings.candidates, k, settings.spacing_mm,
-                                           settings.search)
+                                           settings.search, control)
                           : SearchContinuousLayouts(objective, *study.workpiece_surface,
-                                                    settings.zones, k, settings.search);
+                                                    settings.zones, k, settings.search, control);
+    if (s.interrupted) progress.ThrowIfInterrupted();
     evaluations += s.evaluations;
     search_seconds += s.seconds;
     if (s.layouts.empty() || !s.layouts.front().feasible) {
@@ -152,8 +162,6 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
   }
 
   // 3. The full Monte Carlo of each, on common random numbers.
-  const std::int64_t planned = LayoutOptimisationRuns(study);
-  StudyProgress progress(options, planned * study.samples);
   progress.AddToTotal((static_cast<std::int64_t>(entries.size()) - planned) * study.samples);
   const InverseKinematics ik = MakeInverseKinematics(study);
   std::vector<HoleValue> values = LayoutRunValues(settings.metrics);
@@ -176,9 +184,14 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
   std::vector<PairedComparison> conformance(entries.size());
   std::size_t winner = entries.size();
   for (std::size_t l = 0; l < entries.size(); ++l) {
+    progress.Phase("paired bootstrap: layout " + std::to_string(l + 1) + " of " +
+                   std::to_string(entries.size()) + ", " + std::to_string(resamples) +
+                   " resamples");
     for (std::size_t m = 0; m < metrics; ++m) {
       differences[l].push_back(CompareLayouts(runs[0].result.values[m], runs[l].result.values[m],
-                                              holes, resamples, settings.confidence, study.seed));
+                                              holes, resamples, settings.confidence, study.seed,
+                                              progress.interrupt()));
+      progress.ThrowIfInterrupted();
     }
     PairedDifference c;
     const std::vector<double> x = SampleMeans(runs[0].result.values[conformance_index], holes);

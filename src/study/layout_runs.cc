@@ -122,7 +122,8 @@ void WriteLayoutHolesRows(CsvWriter& csv, const Study& study, const std::string&
 }
 
 LayoutDifference CompareLayouts(const std::vector<double>& x, const std::vector<double>& y,
-                                int holes, int resamples, double confidence, std::uint64_t seed) {
+                                int holes, int resamples, double confidence, std::uint64_t seed,
+                                const std::atomic<bool>* interrupt) {
   constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   LayoutDifference d;
   // Unknown (NaN: empty cells) when a layout has no drilled hole at all
@@ -131,7 +132,10 @@ LayoutDifference CompareLayouts(const std::vector<double>& x, const std::vector<
     return std::any_of(v.begin(), v.end(), [](double e) { return std::isfinite(e); });
   };
   if (any_value(x) && any_value(y)) {
-    d.p95 = PairedQuantileDifference(x, y, 0.95, resamples, confidence, seed, holes);
+    // PairedQuantileDifference of p95, which also hears the interrupt (the
+    // caller checks it: an interrupted bootstrap is no interval).
+    d.p95 = PairedQuantileDifferences(x, y, {0.95}, resamples, confidence, seed, holes,
+                                      /*with_unpaired=*/true, interrupt)[0];
   } else {
     d.p95.quantile_x = d.p95.quantile_y = d.p95.estimate = d.p95.ci_lo = d.p95.ci_hi = kUnknown;
     d.p95.unpaired_ci_lo = d.p95.unpaired_ci_hi = d.p95.standard_error = kUnknown;

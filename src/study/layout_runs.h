@@ -4,6 +4,7 @@
 // and the per-hole map of a layout (layout_holes.csv's columns).
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,8 @@ struct LayoutDifference {
 };
 LayoutDifference CompareLayouts(const std::vector<double>& baseline,
                                 const std::vector<double>& layout, int holes, int resamples,
-                                double confidence, std::uint64_t seed);
+                                double confidence, std::uint64_t seed,
+                                const std::atomic<bool>* interrupt = nullptr);
 
 // 1 when the drilled hole meets every spec limit, 0 when it does not or was
 // not drilled (the per-sample mean is then the panel's conformance).

@@ -19,6 +19,10 @@ struct StudyRunOptions {
   // Progress of the whole study in samples simulated (studies made of
   // several runs count all of them): (done, total).
   std::function<void(std::int64_t, std::int64_t)> progress;
+  // A long phase that is not sampling (a layout search, a paired bootstrap)
+  // says what it is doing, e.g. "layout search k = 4: start 2 of 6, 12000
+  // evaluations"; called often (the receiver rate-limits its output).
+  std::function<void(const std::string&)> phase;
 };
 
 struct StudyOutcome {

@@ -4,6 +4,8 @@
 // corners, and the exchange finds the exhaustive optimum of a small list.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <cmath>
 
 #include "geometry/pose_math.h"
@@ -200,6 +202,58 @@ TEST(LayoutSearch, ExchangeFindsTheExhaustiveOptimumOfASmallList) {
   ASSERT_FALSE(outcome.layouts.empty());
   EXPECT_NEAR(outcome.layouts.front().objective_mm, exhaustive, 1e-12 * exhaustive);
   EXPECT_TRUE(outcome.layouts.front().converged);
+}
+
+// The interrupt flag, set from the progress report after a few thousand
+// evaluations, stops the continuous search (NLopt's forced stop from the
+// objective) and the exchange within an evaluation of the next report;
+// every report is on a multiple of kSearchProgressEvery or a start.
+TEST(LayoutSearch, InterruptStopsTheSearchesWithinAnEvaluation) {
+  const LayoutObjective objective(PlateHoles(), PlateModel(), LayoutObjectiveKind::kWorstHole,
+                                  FrameErrorComponent::kInPlane);
+  WorkpieceSurface plate = WorkpieceSurface::Plane(Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
+  plate.zones.push_back({"plate", {{-300, -200}, {300, -200}, {300, 200}, {-300, 200}}});
+  plate.keep_out = {30.0, 50.0};
+  SearchBudget budget;
+  budget.starts = 50;
+  budget.global_evaluations = 1000000;
+  budget.local_evaluations = 100000;
+  std::atomic<bool> interrupt{false};
+  constexpr std::int64_t kStopAfter = 3 * kSearchProgressEvery;
+  int reports = 0, last_start = -1;
+  SearchControl control;
+  control.interrupt = &interrupt;
+  control.progress = [&](int start, int starts, std::int64_t done) {
+    ++reports;
+    last_start = start;
+    EXPECT_EQ(starts, budget.starts);
+    if (done >= kStopAfter) interrupt = true;
+  };
+  const SearchOutcome continuous =
+      SearchContinuousLayouts(objective, plate, plate.zones, 4, budget, control);
+  EXPECT_TRUE(continuous.interrupted);
+  // The report at kStopAfter sets the flag; the next evaluation stops (the
+  // local stage's first, and the found layout's own evaluation, follow).
+  EXPECT_LE(continuous.evaluations, kStopAfter + 3);
+  EXPECT_EQ(reports, 1 + static_cast<int>(kStopAfter / kSearchProgressEvery));
+  EXPECT_EQ(last_start, 0);  // stopped within the first of 50 starts
+
+  std::vector<LayoutCandidate> candidates;
+  for (int i = 0; i < 60; ++i) {
+    const double a = 2.0 * kPi * i / 60.0;
+    candidates.push_back(
+        {"C" + std::to_string(i), Vec3(300 * std::cos(a), 220 * std::sin(a), 0.0), Vec3::UnitZ()});
+  }
+  interrupt = false;
+  reports = 0;
+  const SearchOutcome exchange = ExchangeSearch(objective, candidates, 6, 0.0, budget, control);
+  EXPECT_TRUE(exchange.interrupted);
+  EXPECT_EQ(exchange.evaluations, kStopAfter);
+  // Not interrupted: the same search runs to its end.
+  budget.starts = 1;
+  const SearchOutcome full = ExchangeSearch(objective, candidates, 6, 0.0, budget);
+  EXPECT_FALSE(full.interrupted);
+  EXPECT_FALSE(full.layouts.empty());
 }
 
 TEST(LayoutSearch, NloptStatusesHaveWords) {
