@@ -11,6 +11,7 @@
 #include "cli/interrupt.h"
 #include "cli/progress.h"
 #include "io/input_error.h"
+#include "study/memory_estimate.h"
 #include "study/study_runner.h"
 
 namespace posebudget::cli {
@@ -25,6 +26,7 @@ struct RunArguments {
   bool quiet = false;
   bool progress = false;
   bool no_html = false;
+  std::string memory_limit;
 };
 
 void PrintWarnings(const Study& study) {
@@ -36,6 +38,31 @@ int MaxThreads() {
   // MB): more threads than 4x the hardware's only cost memory.
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return std::max(8, 4 * hardware);
+}
+
+void AddMemoryLimitOption(CLI::App* command, std::string* limit) {
+  command->add_option("--memory-limit", *limit,
+                      "Refuse (exit 2) a study whose estimated memory exceeds this size: bytes "
+                      "or with a unit k, M, G, T (powers of 1024), e.g. 8G (default: the "
+                      "machine's available memory, MemAvailable of /proc/meminfo)");
+}
+
+// The study's memory estimate against the limit, before any work: exit 2
+// (InputError) when it does not fit. Returns the estimate and the limit's
+// words for `validate`.
+std::string CheckStudyMemory(const Study& study, int threads, const std::string& limit_text) {
+  const MemoryEstimate estimate = EstimateStudyMemory(study, threads);
+  const std::uint64_t limit =
+      limit_text.empty() ? AvailableMemoryBytes() : ParseByteSize(limit_text, "--memory-limit");
+  const std::string source =
+      limit_text.empty() ? (limit == 0 ? "no limit: MemAvailable unreadable"
+                                       : "the machine's available memory, MemAvailable")
+                         : "--memory-limit";
+  CheckMemoryLimit(estimate, limit, source);
+  return "memory: estimated " + FormatBytes(estimate.bytes) + " with " +
+         Count(threads, "thread", "threads") + ", most from " + estimate.key + " (" +
+         FormatBytes(estimate.key_bytes) + "); limit " +
+         (limit == 0 ? std::string("none") : FormatBytes(limit)) + " (" + source + ")";
 }
 
 }  // namespace
@@ -66,10 +93,13 @@ CommandAction AddRunCommand(CLI::App& app) {
       ->excludes(quiet);
   command->add_flag("--no-html", args->no_html,
                     "Do not write report.html (the HTML report) beside the CSVs");
+  AddMemoryLimitOption(command, &args->memory_limit);
   return [command, args]() -> int {
     if (!command->parsed()) return -1;
     const Study study = LoadStudy(args->study_file, StudyOverrides{args->samples, args->seed});
     PrintWarnings(study);
+    const int threads = args->threads > 0 ? args->threads : omp_get_max_threads();
+    CheckStudyMemory(study, threads, args->memory_limit);
 
     InstallInterruptHandlers();
     ProgressLine progress(study.samples, args->quiet, args->progress);
@@ -82,8 +112,8 @@ CommandAction AddRunCommand(CLI::App& app) {
       options.progress = [&progress](std::int64_t done, std::int64_t total) {
         progress.Update(done, total);
       };
+      options.phase = [&progress](const std::string& what) { progress.Phase(what); };
     }
-    const int threads = args->threads > 0 ? args->threads : omp_get_max_threads();
     progress.Start("running " + std::string(StudyTypeName(study.type)) + " study '" + study.name +
                    "': " + Count(study.samples, "sample", "samples") + ", " +
                    Count(threads, "thread", "threads"));
@@ -106,13 +136,16 @@ CommandAction AddRunCommand(CLI::App& app) {
 
 CommandAction AddValidateCommand(CLI::App& app) {
   auto file = std::make_shared<std::string>();
+  auto memory_limit = std::make_shared<std::string>();
   CLI::App* command = app.add_subcommand(
       "validate", "Check a study and every piece it names, without running anything.");
   command->add_option("study", *file, "Study file (YAML)")->required();
-  return [command, file]() -> int {
+  AddMemoryLimitOption(command, memory_limit.get());
+  return [command, file, memory_limit]() -> int {
     if (!command->parsed()) return -1;
     const Study study = LoadStudy(*file);
     PrintWarnings(study);
+    const std::string memory = CheckStudyMemory(study, omp_get_max_threads(), *memory_limit);
     int sources_on = 0;
     std::string names;
     for (int i = 0; i < kErrorSourceCount; ++i) {
@@ -131,7 +164,8 @@ CommandAction AddValidateCommand(CLI::App& app) {
               << Count(static_cast<std::int64_t>(study.cell.stations.size()), "tracker station",
                        "tracker stations")
               << "; " << Count(sources_on, "error source", "error sources") << " on"
-              << (names.empty() ? "" : ": " + names) << "\n";
+              << (names.empty() ? "" : ": " + names) << "\n"
+              << memory << "\n";
     return 0;
   };
 }

@@ -16,15 +16,26 @@ std::string HistogramLayout::Describe() const {
          " % of the value)";
 }
 
-Histogram::Histogram(const HistogramLayout& layout) : layout_(layout) {
+namespace {
+
+std::size_t FineBins(const HistogramLayout& layout) {
   if (!(layout.bin_width > 0.0) || !(layout.fine_range >= layout.bin_width) ||
-      layout.octave_bins < 1 || !(layout.fine_range < kMaxValue)) {
+      layout.octave_bins < 1 || !(layout.fine_range < Histogram::kMaxValue)) {
     throw std::invalid_argument("histogram layout: need 0 < bin_width <= fine_range < 16384");
   }
-  fine_bins_ = static_cast<std::size_t>(std::llround(layout.fine_range / layout.bin_width));
+  return static_cast<std::size_t>(std::llround(layout.fine_range / layout.bin_width));
+}
+
+}  // namespace
+
+std::size_t Histogram::Bins(const HistogramLayout& layout) {
   const double octaves = std::log2(kMaxValue / layout.fine_range);
-  const std::size_t coarse = static_cast<std::size_t>(std::ceil(octaves * layout.octave_bins)) + 1;
-  counts_.assign(fine_bins_ + coarse, 0);
+  return FineBins(layout) + static_cast<std::size_t>(std::ceil(octaves * layout.octave_bins)) + 1;
+}
+
+Histogram::Histogram(const HistogramLayout& layout)
+    : layout_(layout), fine_bins_(FineBins(layout)) {
+  counts_.assign(Bins(layout), 0);
 }
 
 std::size_t Histogram::BinOf(double x) const {

@@ -34,6 +34,9 @@ class Histogram {
   static constexpr double kMaxValue = 16384.0;
 
   explicit Histogram(const HistogramLayout& layout);
+  // How many bins a histogram of `layout` holds (4 bytes each), without
+  // making it: what a memory estimate needs. Same preconditions.
+  static std::size_t Bins(const HistogramLayout& layout);
 
   // Throws std::out_of_range for a negative value (magnitudes only); a
   // value >= kMaxValue or non-finite is counted in overflow().

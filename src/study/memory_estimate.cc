@@ -1,0 +1,235 @@
+#include "study/memory_estimate.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "io/input_error.h"
+#include "study/layout_optimisation_settings.h"
+#include "study/sweep_study.h"
+
+namespace posebudget {
+namespace {
+
+// The process before any run: the binary, its libraries, the read study
+// and the allocator's arenas (measured: `run` of a 5-sample baseline peaks
+// at about this much RSS beside its statistics).
+constexpr std::uint64_t kProcessBytes = 24ull << 20;
+// One thread's simulator workspace and stack, beside its histograms.
+constexpr std::uint64_t kThreadBytes = 1ull << 20;
+constexpr std::uint64_t kDoubleBytes = sizeof(double);
+
+struct Part {
+  std::string key;
+  std::string detail;
+  std::uint64_t bytes = 0;
+};
+
+// Saturating arithmetic: absurd inputs (2^32 samples x 1000 holes) must
+// give a huge estimate, never a wrapped small one.
+std::uint64_t Times(std::uint64_t a, std::uint64_t b) {
+  if (a != 0 && b > UINT64_MAX / a) return UINT64_MAX;
+  return a * b;
+}
+std::uint64_t Plus(std::uint64_t a, std::uint64_t b) { return b > UINT64_MAX - a ? UINT64_MAX : a + b; }
+
+std::string Count(std::uint64_t n) { return std::to_string(n); }
+
+// Per-(sample, hole) value arrays held at once: `arrays` of `samples` x
+// holes doubles.
+Part ValuesPart(std::uint64_t arrays, std::uint64_t samples, std::uint64_t holes,
+                const std::string& key) {
+  return {key,
+          Count(arrays) + " arrays of " + Count(samples) + " samples x " + Count(holes) +
+              " holes (doubles) for the paired comparisons and bootstraps",
+          Times(Times(Times(arrays, samples), holes), kDoubleBytes)};
+}
+
+// Run statistics kept, one per variant compared (beside the running ones).
+Part KeptPart(std::uint64_t runs, std::uint64_t per_run, const std::string& key,
+              const std::string& what) {
+  return {key,
+          Count(runs) + " " + what + "' statistics kept, " + FormatBytes(per_run) +
+              " each (their histograms: see statistics)",
+          Times(runs, per_run)};
+}
+
+// The paired bootstrap's working copies: x and y once, then per thread.
+Part BootstrapPart(std::uint64_t samples, std::uint64_t holes, int threads,
+                   const std::string& key) {
+  Part p = ValuesPart(2 * (static_cast<std::uint64_t>(threads) + 1), samples, holes, key);
+  p.detail = "the paired bootstrap's copies of two value arrays per thread (" +
+             Count(samples) + " samples x " + Count(holes) + " holes)";
+  return p;
+}
+
+std::vector<Part> StudyParts(const Study& study, int threads, std::uint64_t per_run) {
+  const std::uint64_t n = static_cast<std::uint64_t>(std::max<std::int64_t>(study.samples, 0));
+  const std::uint64_t holes = study.cell.workpiece.drill_holes.size();
+  std::vector<Part> parts;
+  switch (study.type) {
+    case StudyType::kMonteCarlo:
+      break;  // streamed: only the running statistics
+    case StudyType::kBudget: {
+      const std::uint64_t g = study.budget.group_names.size();
+      const std::uint64_t o = study.budget.metrics.size();
+      // all-on and the B + mixes run (g + 2 blocks per output), and the
+      // Sobol design's copy of one output.
+      parts.push_back(ValuesPart((o + 1) * (g + 2), n, holes, "study.samples"));
+      parts.push_back(KeptPart(2 * g + 2, per_run, "budget.groups", "runs"));
+      break;
+    }
+    case StudyType::kLayouts: {
+      const std::uint64_t l = study.layouts.layouts.size();
+      const std::uint64_t m = study.layouts.metrics.size();
+      parts.push_back(ValuesPart((l + 1) * (m + 2), n, holes, "study.samples"));
+      parts.push_back(KeptPart(l + 1, per_run, "layouts.layouts", "layouts"));
+      parts.push_back(BootstrapPart(n, holes, threads, "study.samples"));
+      break;
+    }
+    case StudyType::kSweep: {
+      // Every point's run statistics (and the bisection's), SweepSamples' runs.
+      const std::uint64_t points =
+          static_cast<std::uint64_t>(SweepSamples(study) / std::max<std::int64_t>(study.samples, 1));
+      parts.push_back(KeptPart(points, per_run, "sweep.parameters", "sweep points"));
+      break;
+    }
+    case StudyType::kLayoutOptimisation: {
+      const std::uint64_t e = static_cast<std::uint64_t>(LayoutOptimisationRuns(study));
+      const std::uint64_t m = study.layout_optimisation.metrics.size();
+      parts.push_back(ValuesPart(e * (m + 3), n, holes, "study.samples"));
+      parts.push_back(KeptPart(e, per_run, "layout_optimisation.verify", "layouts"));
+      parts.push_back(BootstrapPart(n, holes, threads, "study.samples"));
+      break;
+    }
+    case StudyType::kScenarios: {
+      // The reference's run and the current one (scenario_study.cc).
+      const std::uint64_t m = study.scenarios.metrics.size();
+      parts.push_back(ValuesPart(2 * (m + 2), n, holes, "study.samples"));
+      parts.push_back(KeptPart(2, per_run, "scenarios.variants", "scenarios"));
+      parts.push_back(BootstrapPart(n, holes, threads, "study.samples"));
+      break;
+    }
+    case StudyType::kAllocation: {
+      const std::int64_t v = study.allocation.verification_samples;
+      const bool fresh = v > study.samples;
+      const std::uint64_t most = fresh ? static_cast<std::uint64_t>(v) : n;
+      parts.push_back(ValuesPart(1, most, holes,
+                                 fresh ? "allocation.verification_samples" : "study.samples"));
+      break;
+    }
+  }
+  return parts;
+}
+
+}  // namespace
+
+std::uint64_t RunStatisticsBytes(int holes, const HistogramResolution& resolution) {
+  std::uint64_t panel_bins = 0, hole_bins = 0;
+  for (int m = 0; m < kMetricCount; ++m) {
+    const Metric metric = static_cast<Metric>(m);
+    panel_bins += Histogram::Bins(resolution.For(metric));
+    hole_bins += Histogram::Bins(resolution.ForHole(metric));
+  }
+  // Three stages of panel figures, each hole's, and the three frames'
+  // position and rotation.
+  const std::uint64_t bins = Plus(Plus(Times(kStageCount, panel_bins),
+                                       Times(static_cast<std::uint64_t>(holes), hole_bins)),
+                                  3 * (Histogram::Bins(resolution.position) +
+                                       Histogram::Bins(resolution.angle)));
+  return Times(bins, sizeof(std::uint32_t));
+}
+
+MemoryEstimate EstimateStudyMemory(const Study& study, int threads) {
+  threads = std::max(threads, 1);
+  const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
+  const std::uint64_t per_run = RunStatisticsBytes(holes, study.resolution);
+  std::vector<Part> parts = StudyParts(study, threads, per_run);
+  // A run in progress: a histogram set per thread and the run's total.
+  parts.push_back({"statistics",
+                   Count(static_cast<std::uint64_t>(threads) + 1) +
+                       " sets of run statistics (one per thread and the run's total), " +
+                       FormatBytes(per_run) + " each at this histogram resolution and " +
+                       std::to_string(holes) + " drill holes",
+                   Times(static_cast<std::uint64_t>(threads) + 1, per_run)});
+  parts.push_back({"--threads", "the process and " + std::to_string(threads) + " threads",
+                   kProcessBytes + Times(static_cast<std::uint64_t>(threads), kThreadBytes)});
+  MemoryEstimate estimate;
+  const Part* largest = &parts.front();
+  for (const Part& p : parts) {
+    estimate.bytes = Plus(estimate.bytes, p.bytes);
+    if (p.bytes > largest->bytes) largest = &p;
+  }
+  estimate.key = largest->key;
+  estimate.detail = largest->detail;
+  estimate.key_bytes = largest->bytes;
+  return estimate;
+}
+
+std::uint64_t AvailableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string name;
+  std::uint64_t kb = 0;
+  std::string unit;
+  while (in >> name >> kb >> unit) {
+    if (name == "MemAvailable:") return Times(kb, 1024);
+  }
+  return 0;
+}
+
+std::string FormatBytes(std::uint64_t bytes) {
+  if (bytes == UINT64_MAX) return "more than 16 EB";
+  static const char* kUnits[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
+  double value = static_cast<double>(bytes);
+  int unit = 0;
+  while (value >= 1000.0 && unit < 6) {
+    value /= 1024.0;
+    ++unit;
+  }
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, value < 10 && unit > 0 ? "%.1f %s" : "%.0f %s", value,
+                kUnits[unit]);
+  return buffer;
+}
+
+std::uint64_t ParseByteSize(const std::string& text, const std::string& what) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  std::string unit = text.substr(used);
+  if (!unit.empty() && (unit.back() == 'B' || unit.back() == 'b')) unit.pop_back();
+  double scale = 1.0;
+  const std::size_t power =
+      unit.size() == 1 ? std::string("kmgt").find(static_cast<char>(std::tolower(unit[0])))
+                       : std::string::npos;
+  if (power != std::string::npos) {
+    scale = std::pow(1024.0, static_cast<double>(power + 1));
+  } else if (!unit.empty()) {
+    used = 0;
+  }
+  if (used == 0 || !(value > 0.0) || !std::isfinite(value * scale) || value * scale >= 1.8e19) {
+    throw InputError(what + ": expected a size in bytes, optionally with a unit k, M, G or T "
+                            "(e.g. 4G, 512M), got '" + text + "'");
+  }
+  return static_cast<std::uint64_t>(value * scale);
+}
+
+void CheckMemoryLimit(const MemoryEstimate& estimate, std::uint64_t limit_bytes,
+                      const std::string& limit_source) {
+  if (limit_bytes == 0 || estimate.bytes <= limit_bytes) return;
+  throw InputError("the study needs an estimated " + FormatBytes(estimate.bytes) +
+                   " of memory, more than the limit of " + FormatBytes(limit_bytes) + " (" +
+                   limit_source + "); most of it (" + FormatBytes(estimate.key_bytes) +
+                   ") is driven by " + estimate.key + ": " + estimate.detail +
+                   ". Lower it, or raise the limit with --memory-limit");
+}
+
+}  // namespace posebudget

@@ -1,0 +1,96 @@
+// The up-front memory estimate: its histogram term counts exactly the bins
+// the statistics allocate, it grows with what drives it and names that key,
+// and sizes parse and print as documented.
+#include "study/memory_estimate.h"
+
+#include <gtest/gtest.h>
+
+#include "io/input_error.h"
+#include "statistics/histogram.h"
+#include "support/run_command.h"
+
+namespace posebudget {
+namespace {
+
+const std::string kSource = POSEBUDGET_SOURCE_DIR;
+
+TEST(MemoryEstimate, HistogramBinsAreThoseAHistogramAllocates) {
+  for (const HistogramLayout layout :
+       {HistogramLayout{}, HistogramLayout{1e-3, 1.0, 64}, HistogramLayout{1e-7, 1.0, 4096},
+        HistogramLayout{0.01, 5.0, 4}}) {
+    EXPECT_EQ(Histogram::Bins(layout), Histogram(layout).memory_bins()) << layout.Describe();
+  }
+}
+
+TEST(MemoryEstimate, RunStatisticsBytesCountEveryHistogram) {
+  const HistogramResolution r;
+  std::uint64_t bins = 0;
+  for (int m = 0; m < kMetricCount; ++m) {
+    const Metric metric = static_cast<Metric>(m);
+    bins += kStageCount * Histogram(r.For(metric)).memory_bins();
+    bins += 10 * Histogram(r.ForHole(metric)).memory_bins();
+  }
+  bins += 3 * (Histogram(r.position).memory_bins() + Histogram(r.angle).memory_bins());
+  EXPECT_EQ(RunStatisticsBytes(10, r), 4 * bins);
+}
+
+Study LoadShipped(const std::string& name, long long samples) {
+  StudyTree tree = LoadStudyTree(kSource + "/studies/" + name + ".yaml");
+  ApplyOverrides(&tree, StudyOverrides{std::to_string(samples), std::nullopt});
+  return ReadStudy(tree);
+}
+
+TEST(MemoryEstimate, ValuesGrowWithSamplesAndNameTheKey) {
+  const Study small = LoadShipped("budget", 100);
+  const Study large = LoadShipped("budget", 70000000);
+  const MemoryEstimate a = EstimateStudyMemory(small, 2);
+  const MemoryEstimate b = EstimateStudyMemory(large, 2);
+  EXPECT_EQ(b.key, "study.samples");
+  // 70 M samples x the wing panel's holes x 8 bytes x the budget's arrays:
+  // hundreds of GB at the least.
+  EXPECT_GT(b.bytes, 100ull << 30);
+  EXPECT_GT(b.bytes, a.bytes);
+  // The values part is linear in the samples.
+  EXPECT_NEAR(static_cast<double>(b.key_bytes) / 70000000.0,
+              static_cast<double>(EstimateStudyMemory(LoadShipped("budget", 7000000), 2).key_bytes) /
+                  7000000.0,
+              1e-6 * static_cast<double>(b.key_bytes) / 70000000.0);
+  // A plain Monte Carlo run streams: its estimate does not depend on samples.
+  EXPECT_EQ(EstimateStudyMemory(LoadShipped("baseline", 10), 2).bytes,
+            EstimateStudyMemory(LoadShipped("baseline", 10000000), 2).bytes);
+  // Each thread holds its own statistics.
+  EXPECT_GT(EstimateStudyMemory(small, 8).bytes, a.bytes);
+}
+
+TEST(MemoryEstimate, LimitRefusesWithEstimateAndKey) {
+  const Study study = LoadShipped("baseline", 10);
+  const MemoryEstimate e = EstimateStudyMemory(study, 1);
+  EXPECT_NO_THROW(CheckMemoryLimit(e, e.bytes, "test"));
+  EXPECT_NO_THROW(CheckMemoryLimit(e, 0, "unknown"));  // no limit known
+  try {
+    CheckMemoryLimit(e, e.bytes - 1, "--memory-limit");
+    FAIL() << "not refused";
+  } catch (const InputError& error) {
+    const std::string text = error.what();
+    EXPECT_NE(text.find("needs an estimated " + FormatBytes(e.bytes)), std::string::npos) << text;
+    EXPECT_NE(text.find("driven by " + e.key), std::string::npos) << text;
+    EXPECT_NE(text.find("(--memory-limit)"), std::string::npos) << text;
+  }
+}
+
+TEST(MemoryEstimate, SizesParseAndPrint) {
+  EXPECT_EQ(ParseByteSize("1000", "x"), 1000u);
+  EXPECT_EQ(ParseByteSize("4k", "x"), 4096u);
+  EXPECT_EQ(ParseByteSize("512M", "x"), 512ull << 20);
+  EXPECT_EQ(ParseByteSize("1.5G", "x"), 3ull << 29);
+  EXPECT_EQ(ParseByteSize("2TB", "x"), 2ull << 40);
+  for (const char* bad : {"", "G", "-1G", "0", "4X", "4 G", "1e30G", "nan"}) {
+    EXPECT_THROW(ParseByteSize(bad, "x"), InputError) << bad;
+  }
+  EXPECT_EQ(FormatBytes(800), "800 B");
+  EXPECT_EQ(FormatBytes(45ull << 20), "45 MB");
+  EXPECT_EQ(FormatBytes(3ull << 29), "1.5 GB");
+}
+
+}  // namespace
+}  // namespace posebudget
