@@ -54,8 +54,16 @@ std::string Column(double value, int width = 11, int digits = 4) {
   return text;
 }
 
-void PrintText(const PointMatch& m, const MatchArguments& args, std::ostream& out) {
-  out << "best-fit of " << m.residuals.size() << " points: measured = D * nominal"
+// The points MatchPoints paired, for the residuals (computed as they are
+// printed, never all held).
+struct MatchedPoints {
+  const std::vector<NamedPoint>& nominal;
+  const std::vector<NamedPoint>& measured;
+};
+
+void PrintText(const PointMatch& m, const MatchedPoints& points, const MatchArguments& args,
+               std::ostream& out) {
+  out << "best-fit of " << points.nominal.size() << " points: measured = D * nominal"
       << (args.scale ? " (with scale)" : " (rigid)") << "\n"
       << "  nominal:  " << args.nominal_file << "\n  measured: " << args.measured_file << "\n\n";
   const Vec3& c = m.nominal_centroid_mm;
@@ -79,18 +87,21 @@ void PrintText(const PointMatch& m, const MatchArguments& args, std::ostream& ou
   if (args.scale) out << "scale                         " << FormatFixed(m.fit.scale, 9) << "\n";
   out << "\nresiduals: measured - D * nominal (mm)\n"
       << "  id                 dx         dy         dz        |r|\n";
-  for (const PointResidual& r : m.residuals) {
-    std::string id = r.id;
+  std::string id;
+  for (std::size_t i = 0; i < points.nominal.size(); ++i) {
+    const Vec3 r = PointMatchResidual(m, points.nominal, points.measured, i);
+    id = points.nominal[i].id;
     if (id.size() < 12) id.resize(12, ' ');
-    out << "  " << id << Column(r.residual_mm.x()) << Column(r.residual_mm.y())
-        << Column(r.residual_mm.z()) << Column(r.residual_mm.norm()) << "\n";
+    out << "  " << id << Column(r.x()) << Column(r.y()) << Column(r.z()) << Column(r.norm())
+        << "\n";
   }
   out << "\nrms " << FormatFixed(m.rms_mm, 4) << " mm, max " << FormatFixed(m.max_mm, 4) << " mm\n";
 }
 
 // Long ("tidy") form: one value per row, so a spreadsheet or script can pick
 // any quantity without knowing a layout.
-void PrintCsv(const PointMatch& m, const MatchArguments& args, std::ostream& out) {
+void PrintCsv(const PointMatch& m, const MatchedPoints& points, const MatchArguments& args,
+              std::ostream& out) {
   CsvWriter csv(out);
   csv.Header({"quantity", "point_id", "axis", "value", "unit"});
   auto vector_rows = [&](const std::string& quantity, const std::string& id, const Vec3& v) {
@@ -117,7 +128,10 @@ void PrintCsv(const PointMatch& m, const MatchArguments& args, std::ostream& out
   }
   csv.Text("scale").Text("").Text("").Number(m.fit.scale).Text("1");
   csv.EndRow();
-  for (const PointResidual& r : m.residuals) vector_rows("residual", r.id, r.residual_mm);
+  for (std::size_t i = 0; i < points.nominal.size(); ++i) {
+    vector_rows("residual", points.nominal[i].id,
+                PointMatchResidual(m, points.nominal, points.measured, i));
+  }
   csv.Text("rms").Text("").Text("").Number(m.rms_mm).Text("mm");
   csv.EndRow();
   csv.Text("max").Text("").Text("").Number(m.max_mm).Text("mm");
@@ -151,10 +165,11 @@ CommandAction AddMatchCommand(CLI::App& app) {
     const std::vector<NamedPoint> measured = ReadPointFile(args->measured_file);
     const PointMatch match =
         MatchPoints(nominal, args->nominal_file, measured, args->measured_file, options);
+    const MatchedPoints points{nominal, measured};
     if (args->format == "csv") {
-      PrintCsv(match, *args, std::cout);
+      PrintCsv(match, points, *args, std::cout);
     } else {
-      PrintText(match, *args, std::cout);
+      PrintText(match, points, *args, std::cout);
     }
     return 0;
   };

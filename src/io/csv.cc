@@ -69,6 +69,12 @@ void CsvWriter::EndRow() {
 
 std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   std::vector<CsvRow> rows;
+  ForEachCsvRow(text, file, [&rows](const CsvRow& row) { rows.push_back(row); });
+  return rows;
+}
+
+void ForEachCsvRow(const std::string& text, const std::string& file,
+                   const std::function<void(const CsvRow&)>& visit) {
   CsvRow row;
   std::string field;
   int line = 1;
@@ -83,8 +89,8 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   };
   auto end_row = [&] {
     end_field();
-    if (row_has_content) rows.push_back(row);
-    row = CsvRow();
+    if (row_has_content) visit(row);
+    row.fields.clear();  // keeps its capacity for the next row
     row_has_content = false;
   };
   for (std::size_t i = 0; i < text.size(); ++i) {
@@ -124,17 +130,26 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   }
   if (in_quotes) throw CsvError(file, row.line, "unterminated quoted field");
   end_row();
-  return rows;
 }
 
-std::vector<CsvRow> ReadCsvFile(const std::string& path) {
+namespace {
+
+std::string ReadCsvText(const std::string& path) {
   std::string content, problem;
   if (!ReadInputFile(path, &content, &problem))
     throw CsvError(path, 0, "cannot open file: " + problem);
   // Spreadsheets on Windows start UTF-8 files with a byte-order mark.
   static const std::string kUtf8Bom = "\xEF\xBB\xBF";
   if (content.compare(0, kUtf8Bom.size(), kUtf8Bom) == 0) content.erase(0, kUtf8Bom.size());
-  return ParseCsv(content, path);
+  return content;
+}
+
+}  // namespace
+
+std::vector<CsvRow> ReadCsvFile(const std::string& path) { return ParseCsv(ReadCsvText(path), path); }
+
+void ForEachCsvFileRow(const std::string& path, const std::function<void(const CsvRow&)>& visit) {
+  ForEachCsvRow(ReadCsvText(path), path, visit);
 }
 
 }  // namespace posebudget

@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <ostream>
 #include <stdexcept>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,8 +52,15 @@ class CsvError : public std::runtime_error {
 // Parses CSV text; blank lines are skipped. Throws CsvError (naming `file`
 // and the line) on an unterminated quote or text after a closing quote.
 std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file);
+// The same rows one at a time, without holding them all (a million-point
+// file): `visit` sees each row once, in order; the row is reused after it
+// returns.
+void ForEachCsvRow(const std::string& text, const std::string& file,
+                   const std::function<void(const CsvRow&)>& visit);
 // Reads and parses a file (a leading UTF-8 byte-order mark is skipped);
 // throws CsvError, with the reason, if it cannot be read.
 std::vector<CsvRow> ReadCsvFile(const std::string& path);
+// ReadCsvFile's rows one at a time (see ForEachCsvRow).
+void ForEachCsvFileRow(const std::string& path, const std::function<void(const CsvRow&)>& visit);
 
 }  // namespace posebudget

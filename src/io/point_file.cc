@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <map>
+#include <unordered_map>
 
 #include "io/csv.h"
 #include "io/input_error.h"
@@ -40,50 +40,51 @@ bool IsHeader(const CsvRow& row) {
 }  // namespace
 
 std::vector<NamedPoint> ReadPointFile(const std::string& path) {
-  std::vector<CsvRow> rows;
-  try {
-    rows = ReadCsvFile(path);
-  } catch (const CsvError& error) {
-    throw InputError(error.what());
-  }
   std::vector<NamedPoint> points;
-  std::map<std::string, int> first_line_of_id;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const CsvRow& row = rows[r];
-    const std::string where = path + ":" + std::to_string(row.line) + ": ";
-    if (r == 0 && IsHeader(row)) continue;
+  // Row by row (a million-point file is not held as text fields), ids in a
+  // hash map: linear in the points.
+  std::unordered_map<std::string, int> first_line_of_id;
+  std::size_t rows = 0;
+  const auto read_row = [&](const CsvRow& row) {
+    const auto where = [&] { return path + ":" + std::to_string(row.line) + ": "; };
+    if (rows++ == 0 && IsHeader(row)) return;
     if (row.fields.size() != 4) {
-      throw InputError(where + "expected 4 fields (id,x,y,z in mm), found " +
+      throw InputError(where() + "expected 4 fields (id,x,y,z in mm), found " +
                        std::to_string(row.fields.size()));
     }
     NamedPoint point;
     point.id = Trim(row.fields[0]);
     point.line = row.line;
-    if (point.id.empty()) throw InputError(where + "the point id is empty");
+    if (point.id.empty()) throw InputError(where() + "the point id is empty");
     const auto [it, inserted] = first_line_of_id.emplace(point.id, row.line);
     if (!inserted) {
-      throw InputError(where + "duplicate point id '" + point.id + "' (first on line " +
+      throw InputError(where() + "duplicate point id '" + point.id + "' (first on line " +
                        std::to_string(it->second) + ")");
     }
     static const char* const kAxes[3] = {"x", "y", "z"};
     for (int axis = 0; axis < 3; ++axis) {
       if (!ParseNumber(row.fields[axis + 1], &point.position_mm[axis])) {
-        throw InputError(where + kAxes[axis] + " of point '" + point.id + "' is not a number: '" +
+        throw InputError(where() + kAxes[axis] + " of point '" + point.id + "' is not a number: '" +
                          row.fields[axis + 1] + "'");
       }
       if (std::abs(point.position_mm[axis]) > kMaxLengthMm) {
-        throw InputError(where + kAxes[axis] + " of point '" + point.id + "' is " +
+        throw InputError(where() + kAxes[axis] + " of point '" + point.id + "' is " +
                          Trim(row.fields[axis + 1]) + " mm, outside +-" +
                          FormatNumber(kMaxLengthMm) +
                          " mm (1 km): the best-fit squares coordinates, and beyond this it "
                          "loses its precision or overflows");
       }
     }
-    points.push_back(point);
+    points.push_back(std::move(point));
+  };
+  try {
+    ForEachCsvFileRow(path, read_row);
+  } catch (const CsvError& error) {
+    throw InputError(error.what());
   }
   if (points.empty()) {
     throw InputError(path + ": " +
-                     (rows.empty() ? std::string("the file is empty")
+                     (rows == 0 ? std::string("the file is empty")
                                    : std::string("the file has a header but no points")) +
                      " (expected rows id,x,y,z in mm)");
   }

@@ -1,6 +1,7 @@
 #include "metrology/point_match.h"
 
-#include <map>
+#include <string_view>
+#include <unordered_map>
 
 #include "geometry/pose_deviation.h"
 #include "geometry/pose_math.h"
@@ -17,30 +18,52 @@ std::string ListIds(const std::vector<std::string>& ids) {
   return text;
 }
 
-}  // namespace
-
-PointMatch MatchPoints(const std::vector<NamedPoint>& nominal, const std::string& nominal_file,
-                       const std::vector<NamedPoint>& measured, const std::string& measured_file,
-                       const PointMatchOptions& options) {
-  std::map<std::string, const NamedPoint*> measured_by_id;
-  for (const NamedPoint& p : measured) measured_by_id[p.id] = &p;
-  std::map<std::string, const NamedPoint*> nominal_by_id;
-  for (const NamedPoint& p : nominal) nominal_by_id[p.id] = &p;
+// measured_of[i]: the index in `measured` of nominal[i]'s id. Throws
+// InputError naming both files when an id is in one of them only.
+void PairById(const std::vector<NamedPoint>& nominal, const std::string& nominal_file,
+              const std::vector<NamedPoint>& measured, const std::string& measured_file,
+              std::vector<std::size_t>* measured_of) {
+  // Hash maps of views into the points: linear in the points.
+  std::unordered_map<std::string_view, std::size_t> measured_by_id, nominal_by_id;
+  measured_by_id.reserve(measured.size());
+  nominal_by_id.reserve(nominal.size());
+  for (std::size_t i = 0; i < measured.size(); ++i) measured_by_id.emplace(measured[i].id, i);
+  for (std::size_t i = 0; i < nominal.size(); ++i) nominal_by_id.emplace(nominal[i].id, i);
 
   std::vector<std::string> only_nominal, only_measured;
   for (const NamedPoint& p : nominal)
     if (!measured_by_id.count(p.id)) only_nominal.push_back(p.id);
   for (const NamedPoint& p : measured)
     if (!nominal_by_id.count(p.id)) only_measured.push_back(p.id);
-  if (!only_nominal.empty() || !only_measured.empty()) {
-    std::string message = "point ids do not match:";
-    if (!only_nominal.empty())
-      message += " only in " + nominal_file + ": " + ListIds(only_nominal) + ";";
-    if (!only_measured.empty())
-      message += " only in " + measured_file + ": " + ListIds(only_measured) + ";";
-    message.pop_back();
-    throw InputError(message);
+  if (only_nominal.empty() && only_measured.empty()) {
+    for (std::size_t i = 0; i < nominal.size(); ++i) {
+      (*measured_of)[i] = measured_by_id.at(nominal[i].id);
+    }
+    return;
   }
+  std::string message = "point ids do not match:";
+  if (!only_nominal.empty())
+    message += " only in " + nominal_file + ": " + ListIds(only_nominal) + ";";
+  if (!only_measured.empty())
+    message += " only in " + measured_file + ": " + ListIds(only_measured) + ";";
+  message.pop_back();
+  throw InputError(message);
+}
+
+}  // namespace
+
+PointMatch MatchPoints(const std::vector<NamedPoint>& nominal, const std::string& nominal_file,
+                       const std::vector<NamedPoint>& measured, const std::string& measured_file,
+                       const PointMatchOptions& options) {
+  // Pairing: the files in the same order (the usual export) need no
+  // lookup; otherwise hash maps of views into the points, linear too.
+  std::vector<std::size_t> measured_of(nominal.size());
+  bool same_order = nominal.size() == measured.size();
+  for (std::size_t i = 0; same_order && i < nominal.size(); ++i) {
+    same_order = nominal[i].id == measured[i].id;
+    measured_of[i] = i;
+  }
+  if (!same_order) PairById(nominal, nominal_file, measured, measured_file, &measured_of);
   if (nominal.size() < 3) {
     throw InputError(nominal_file + ", " + measured_file + ": a best-fit needs at least 3 " +
                      "paired points, found " + std::to_string(nominal.size()));
@@ -48,15 +71,17 @@ PointMatch MatchPoints(const std::vector<NamedPoint>& nominal, const std::string
 
   const Eigen::Index n = static_cast<Eigen::Index>(nominal.size());
   PointSet nominal_points(3, n), measured_points(3, n);
+  PointMatch match;
+  match.measured_of = std::move(measured_of);
   for (Eigen::Index i = 0; i < n; ++i) {
-    nominal_points.col(i) = nominal[i].position_mm;
-    measured_points.col(i) = measured_by_id.at(nominal[i].id)->position_mm;
+    const std::size_t j = match.measured_of[static_cast<std::size_t>(i)];
+    nominal_points.col(i) = nominal[static_cast<std::size_t>(i)].position_mm;
+    measured_points.col(i) = measured[j].position_mm;
   }
   RigidFitOptions fit_options;
   fit_options.estimate_scale = options.estimate_scale;
   fit_options.max_condition_number = options.max_condition_number;
 
-  PointMatch match;
   match.fit = FitRigid(nominal_points, measured_points, fit_options);
   if (!match.fit.report.ok()) {
     throw InputError(nominal_file +
@@ -74,15 +99,17 @@ PointMatch MatchPoints(const std::vector<NamedPoint>& nominal, const std::string
   match.euler_zyx_deg = EulerZyxRad(rotation) * (180.0 / M_PI);
   double sum_squares = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    PointResidual r;
-    r.id = nominal[i].id;
-    r.residual_mm = measured_points.col(i) - match.fit.Apply(nominal_points.col(i));
-    sum_squares += r.residual_mm.squaredNorm();
-    match.max_mm = std::max(match.max_mm, r.residual_mm.norm());
-    match.residuals.push_back(r);
+    const Vec3 r = measured_points.col(i) - match.fit.Apply(nominal_points.col(i));
+    sum_squares += r.squaredNorm();
+    match.max_mm = std::max(match.max_mm, r.norm());
   }
   match.rms_mm = std::sqrt(sum_squares / static_cast<double>(n));
   return match;
+}
+
+Vec3 PointMatchResidual(const PointMatch& match, const std::vector<NamedPoint>& nominal,
+                        const std::vector<NamedPoint>& measured, std::size_t i) {
+  return measured[match.measured_of[i]].position_mm - match.fit.Apply(nominal[i].position_mm);
 }
 
 }  // namespace posebudget

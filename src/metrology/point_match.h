@@ -18,11 +18,6 @@ struct PointMatchOptions {
   double max_condition_number = 1e6;
 };
 
-struct PointResidual {
-  std::string id;
-  Vec3 residual_mm = Vec3::Zero();  // measured - D * nominal
-};
-
 struct PointMatch {
   RigidFit fit;  // D: nominal -> measured
   Vec3 nominal_centroid_mm = Vec3::Zero();
@@ -30,7 +25,10 @@ struct PointMatch {
   std::optional<Vec3> translation_at_point_mm;     // D*X - X
   double rotation_angle_deg = 0.0;                 // 2 acos|q0|
   Vec3 euler_zyx_deg = Vec3::Zero();               // rz, ry, rx of D's rotation
-  std::vector<PointResidual> residuals;            // in nominal-file order
+  // measured[measured_of[i]] is nominal[i]'s partner (the residuals are
+  // not stored: PointMatchResidual gives them one at a time, so a million
+  // points stream to the output).
+  std::vector<std::size_t> measured_of;
   double rms_mm = 0.0;
   double max_mm = 0.0;
 };
@@ -41,5 +39,10 @@ struct PointMatch {
 PointMatch MatchPoints(const std::vector<NamedPoint>& nominal, const std::string& nominal_file,
                        const std::vector<NamedPoint>& measured, const std::string& measured_file,
                        const PointMatchOptions& options = {});
+
+// The residual of nominal[i]: measured - D * nominal (mm), from the vectors
+// MatchPoints was given.
+Vec3 PointMatchResidual(const PointMatch& match, const std::vector<NamedPoint>& nominal,
+                        const std::vector<NamedPoint>& measured, std::size_t i);
 
 }  // namespace posebudget

@@ -33,7 +33,9 @@ TEST(PointMatch, RecoversAKnownDeviationInAnyIdOrder) {
   EXPECT_MATRIX_NEAR(*m.translation_at_point_mm,
                      (deviation * Vec3(1000, 0, 0) - Vec3(1000, 0, 0)).eval(), 1e-12);
   EXPECT_LT(m.max_mm, 1e-12);
-  EXPECT_EQ(m.residuals[0].id, "A");
+  // Nominal A pairs with measured A, the last of the reversed list.
+  EXPECT_EQ(m.measured_of[0], 3u);
+  EXPECT_LT(PointMatchResidual(m, nominal, measured, 0).norm(), 1e-12);
 }
 
 // The paper's Table 1: the robot offset by +10 mm along tool Y, three
