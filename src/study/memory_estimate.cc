@@ -156,7 +156,7 @@ MemoryEstimate EstimateStudyMemory(const Study& study, int threads) {
                        FormatBytes(per_run) + " each at this histogram resolution and " +
                        std::to_string(holes) + " drill holes",
                    Times(static_cast<std::uint64_t>(threads) + 1, per_run)});
-  parts.push_back({"--threads", "the process and " + std::to_string(threads) + " threads",
+  parts.push_back({"process", "the process and " + std::to_string(threads) + " threads",
                    kProcessBytes + Times(static_cast<std::uint64_t>(threads), kThreadBytes)});
   MemoryEstimate estimate;
   const Part* largest = &parts.front();
