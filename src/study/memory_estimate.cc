@@ -68,7 +68,11 @@ Part BootstrapPart(std::uint64_t samples, std::uint64_t holes, int threads,
 }
 
 std::vector<Part> StudyParts(const Study& study, int threads, std::uint64_t per_run) {
-  const std::uint64_t n = static_cast<std::uint64_t>(std::max<std::int64_t>(study.samples, 0));
+  // A study run to a precision (in rounds) may grow to its max_samples.
+  const bool rounds = study.precision.enabled() && study.precision.max_samples > study.samples;
+  const std::uint64_t n = static_cast<std::uint64_t>(
+      std::max<std::int64_t>(rounds ? study.precision.max_samples : study.samples, 0));
+  const std::string samples_key = rounds ? "study.precision.max_samples" : "study.samples";
   const std::uint64_t holes = study.cell.workpiece.drill_holes.size();
   std::vector<Part> parts;
   switch (study.type) {
@@ -79,16 +83,16 @@ std::vector<Part> StudyParts(const Study& study, int threads, std::uint64_t per_
       const std::uint64_t o = study.budget.metrics.size();
       // all-on and the B + mixes run (g + 2 blocks per output), and the
       // Sobol design's copy of one output.
-      parts.push_back(ValuesPart((o + 1) * (g + 2), n, holes, "study.samples"));
+      parts.push_back(ValuesPart((o + 1) * (g + 2), n, holes, samples_key));
       parts.push_back(KeptPart(2 * g + 2, per_run, "budget.groups", "runs"));
       break;
     }
     case StudyType::kLayouts: {
       const std::uint64_t l = study.layouts.layouts.size();
       const std::uint64_t m = study.layouts.metrics.size();
-      parts.push_back(ValuesPart((l + 1) * (m + 2), n, holes, "study.samples"));
+      parts.push_back(ValuesPart((l + 1) * (m + 2), n, holes, samples_key));
       parts.push_back(KeptPart(l + 1, per_run, "layouts.layouts", "layouts"));
-      parts.push_back(BootstrapPart(n, holes, threads, "study.samples"));
+      parts.push_back(BootstrapPart(n, holes, threads, samples_key));
       break;
     }
     case StudyType::kSweep: {
@@ -101,17 +105,17 @@ std::vector<Part> StudyParts(const Study& study, int threads, std::uint64_t per_
     case StudyType::kLayoutOptimisation: {
       const std::uint64_t e = static_cast<std::uint64_t>(LayoutOptimisationRuns(study));
       const std::uint64_t m = study.layout_optimisation.metrics.size();
-      parts.push_back(ValuesPart(e * (m + 3), n, holes, "study.samples"));
+      parts.push_back(ValuesPart(e * (m + 3), n, holes, samples_key));
       parts.push_back(KeptPart(e, per_run, "layout_optimisation.verify", "layouts"));
-      parts.push_back(BootstrapPart(n, holes, threads, "study.samples"));
+      parts.push_back(BootstrapPart(n, holes, threads, samples_key));
       break;
     }
     case StudyType::kScenarios: {
       // The reference's run and the current one (scenario_study.cc).
       const std::uint64_t m = study.scenarios.metrics.size();
-      parts.push_back(ValuesPart(2 * (m + 2), n, holes, "study.samples"));
+      parts.push_back(ValuesPart(2 * (m + 2), n, holes, samples_key));
       parts.push_back(KeptPart(2, per_run, "scenarios.variants", "scenarios"));
-      parts.push_back(BootstrapPart(n, holes, threads, "study.samples"));
+      parts.push_back(BootstrapPart(n, holes, threads, samples_key));
       break;
     }
     case StudyType::kAllocation: {

@@ -91,6 +91,19 @@ TEST_F(BoundsTest, HugeSampleCountIsRefusedWithTheEstimateAndItsKey) {
   EXPECT_FALSE(fs::exists(temp_.path() / "reports"));
 }
 
+// A budget run to a precision grows in rounds up to its max_samples: that,
+// not the first round's samples, is what the estimate takes and names.
+TEST_F(BoundsTest, PrecisionMaxSamplesIsWhatTheEstimateTakes) {
+  std::string text = std::regex_replace(
+      ShippedStudyText("budget"), std::regex(R"(\n  samples: \d+)"),
+      "\n  samples: 100\n  precision:\n    max_samples: 70000000\n    targets:\n"
+      "      - {statistic: total_index, tolerance: 0.001}");
+  const fs::path study = Write("budget.yaml", text);
+  const auto r = RunPosebudget("validate " + study.string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("driven by study.precision.max_samples"), std::string::npos) << r.err;
+}
+
 // Fine histograms (the issue's 2.9 GB for 50 samples): the key is the
 // statistics section; --memory-limit sets the limit, for validate and run.
 TEST_F(BoundsTest, FineHistogramsAreRefusedAboveTheGivenLimit) {

@@ -134,6 +134,15 @@ TEST(WorkpieceSurface, PolygonDistanceAndContainment) {
   EXPECT_TRUE(PolygonSelfIntersects({{0, 0}, {10, 10}, {10, 0}, {0, 10}}));
 }
 
+// The flat plate with one allowed rectangle, 600 x 400 mm, and keep-outs of
+// 30 mm to drill holes and 50 mm between reference holes.
+WorkpieceSurface ZonedPlate() {
+  WorkpieceSurface plate = WorkpieceSurface::Plane(Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
+  plate.zones.push_back({"plate", {{-300, -200}, {300, -200}, {300, 200}, {-300, 200}}});
+  plate.keep_out = {30.0, 50.0};
+  return plate;
+}
+
 // The known answer: with the drill pattern symmetric and the errors the
 // same everywhere, spreading the holes as far as the zone allows shrinks
 // the rotation error most, and the corners of the allowed rectangle are the
@@ -143,9 +152,7 @@ TEST(WorkpieceSurface, PolygonDistanceAndContainment) {
 TEST(LayoutSearch, FourHoleMinMaxOptimumOnAFlatPlateIsAtTheZoneCorners) {
   const LayoutObjective objective(PlateHoles(), PlateModel(), LayoutObjectiveKind::kWorstHole,
                                   FrameErrorComponent::kInPlane);
-  WorkpieceSurface plate = WorkpieceSurface::Plane(Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
-  plate.zones.push_back({"plate", {{-300, -200}, {300, -200}, {300, 200}, {-300, 200}}});
-  plate.keep_out = {30.0, 50.0};
+  const WorkpieceSurface plate = ZonedPlate();
   SearchBudget budget;
   budget.seed = 11;
   budget.starts = 3;
@@ -211,9 +218,7 @@ TEST(LayoutSearch, ExchangeFindsTheExhaustiveOptimumOfASmallList) {
 TEST(LayoutSearch, InterruptStopsTheSearchesWithinAnEvaluation) {
   const LayoutObjective objective(PlateHoles(), PlateModel(), LayoutObjectiveKind::kWorstHole,
                                   FrameErrorComponent::kInPlane);
-  WorkpieceSurface plate = WorkpieceSurface::Plane(Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
-  plate.zones.push_back({"plate", {{-300, -200}, {300, -200}, {300, 200}, {-300, 200}}});
-  plate.keep_out = {30.0, 50.0};
+  const WorkpieceSurface plate = ZonedPlate();
   SearchBudget budget;
   budget.starts = 50;
   budget.global_evaluations = 1000000;
