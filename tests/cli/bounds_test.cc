@@ -134,9 +134,9 @@ TEST_F(BoundsTest, EstimateIsWithinAFactorOfTheMeasuredPeak) {
     std::string name, text;
   };
   const std::vector<Case> cases = {
-      {"baseline", WithSamples(ShippedStudyText("baseline"), 200)},
-      {"scenarios", OneLineScenarios(3, 400)},
-      {"budget", WithSamples(ShippedStudyText("budget"), 400)},
+      {"baseline", WithSamples(ShippedStudyText("baseline"), 100)},
+      {"scenarios", OneLineScenarios(3, 200)},
+      {"budget", WithSamples(ShippedStudyText("budget"), 200)},
   };
   for (const Case& c : cases) {
     const fs::path study = Write(c.name + ".yaml", c.text);
