@@ -132,14 +132,26 @@ void ParseCsvRows(const std::string& text, const std::string& file,
   end_row();
 }
 
-std::vector<CsvRow> ReadCsvFile(const std::string& path) {
+namespace {
+
+std::string ReadCsvText(const std::string& path) {
   std::string content, problem;
   if (!ReadInputFile(path, &content, &problem))
     throw CsvError(path, 0, "cannot open file: " + problem);
   // Spreadsheets on Windows start UTF-8 files with a byte-order mark.
   static const std::string kUtf8Bom = "\xEF\xBB\xBF";
   if (content.compare(0, kUtf8Bom.size(), kUtf8Bom) == 0) content.erase(0, kUtf8Bom.size());
-  return ParseCsv(content, path);
+  return content;
+}
+
+}  // namespace
+
+std::vector<CsvRow> ReadCsvFile(const std::string& path) {
+  return ParseCsv(ReadCsvText(path), path);
+}
+
+void ForEachCsvFileRow(const std::string& path, const std::function<void(const CsvRow&)>& visit) {
+  ParseCsvRows(ReadCsvText(path), path, visit);
 }
 
 }  // namespace posebudget

@@ -59,5 +59,7 @@ void ParseCsvRows(const std::string& text, const std::string& file,
 // Reads and parses a file (a leading UTF-8 byte-order mark is skipped);
 // throws CsvError, with the reason, if it cannot be read.
 std::vector<CsvRow> ReadCsvFile(const std::string& path);
+// ReadCsvFile's rows one at a time (see ParseCsvRows).
+void ForEachCsvFileRow(const std::string& path, const std::function<void(const CsvRow&)>& visit);
 
 }  // namespace posebudget

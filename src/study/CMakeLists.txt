@@ -1,6 +1,7 @@
 # src/study in four wings, included one way: the runner (study_runner, study_types.cc)
 # -> types/ -> run/ -> reports/ -> config/.
 target_sources(posebudget_core PRIVATE
+  memory_estimate.cc
   study_runner.cc
   study_types.cc
   config/layout_optimisation_settings.cc
