@@ -11,7 +11,7 @@
 #include "cli/interrupt.h"
 #include "cli/progress.h"
 #include "io/input_error.h"
-#include "study/memory_estimate.h"
+#include "study/run/memory_estimate.h"
 #include "study/study_runner.h"
 
 namespace posebudget::cli {

@@ -1,7 +1,6 @@
 # src/study in four wings, included one way: the runner (study_runner, study_types.cc)
 # -> types/ -> run/ -> reports/ -> config/.
 target_sources(posebudget_core PRIVATE
-  memory_estimate.cc
   study_runner.cc
   study_types.cc
   config/layout_optimisation_settings.cc
@@ -14,6 +13,7 @@ target_sources(posebudget_core PRIVATE
   reports/histogram_report.cc
   reports/reports.cc
   run/layout_runs.cc
+  run/memory_estimate.cc
   run/precision.cc
   run/study_analysis.cc
   run/variant_runs.cc

@@ -42,22 +42,26 @@ void ReadAllocation(const ConfigReader& r, Study* study) {
 // New study types add one row here.
 // clang-format off
 const StudyTypeEntry kStudyTypes[] = {
+    // type, name, section, section reader, check, least samples, precision, its figures,
+    //   samples, memory, runner
     {StudyType::kMonteCarlo, "monte_carlo", nullptr, nullptr, nullptr, 1, true, {},
-     MonteCarloSamples, RunMonteCarloStudy},
+     MonteCarloSamples, nullptr, RunMonteCarloStudy},
     // The Sobol estimators take variances over the base samples: two at least.
     {StudyType::kBudget, "budget", "budget", ReadBudget, nullptr, 2, true,
-     {"total_index", "first_order_index"}, BudgetSamples, RunAnalysed<AnalyseBudgetStudy>},
+     {"total_index", "first_order_index"},
+     BudgetSamples, BudgetMemory, RunAnalysed<AnalyseBudgetStudy>},
     {StudyType::kLayouts, "layouts", "layouts", ReadLayouts, nullptr, 1, true,
-     {"p95_difference", "mean_difference"}, LayoutSamples, RunAnalysed<AnalyseLayoutStudy>},
+     {"p95_difference", "mean_difference"},
+     LayoutSamples, LayoutMemory, RunAnalysed<AnalyseLayoutStudy>},
     {StudyType::kSweep, "sweep", "sweep", ReadSweep, CheckSweep, 1, true, {"allocated_value"},
-     SweepSamples, RunAnalysed<AnalyseSweepStudy>},
+     SweepSamples, SweepMemory, RunAnalysed<AnalyseSweepStudy>},
     {StudyType::kLayoutOptimisation, "layout_optimisation", "layout_optimisation",
-     ReadLayoutOptimisationSection, nullptr, 1, false, {}, LayoutOptimisationSamples,
-     RunLayoutOptimisationStudy},
+     ReadLayoutOptimisationSection, nullptr, 1, false, {},
+     LayoutOptimisationSamples, LayoutOptimisationMemory, RunLayoutOptimisationStudy},
     {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, CheckScenarios, 1, false, {},
-     ScenarioSamples, RunScenarioStudy},
+     ScenarioSamples, ScenarioMemory, RunScenarioStudy},
     {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, nullptr, 1, false, {},
-     AllocationSamples, RunAllocationStudy},
+     AllocationSamples, AllocationMemory, RunAllocationStudy},
 };
 // clang-format on
 

@@ -1,7 +1,7 @@
 // The up-front memory estimate: its histogram term counts exactly the bins
 // the statistics allocate, it grows with what drives it and names that key,
 // and sizes parse and print as documented.
-#include "study/memory_estimate.h"
+#include "study/run/memory_estimate.h"
 
 #include <gtest/gtest.h>
 

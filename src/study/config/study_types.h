@@ -30,6 +30,8 @@ class ConfigReader;
 struct Study;
 struct StudyRunOptions;
 struct StudyOutcome;
+struct MemoryPart;
+struct MemoryContext;
 
 struct StudyTypeEntry {
   StudyType type;
@@ -49,6 +51,9 @@ struct StudyTypeEntry {
   std::vector<std::string> precision_statistics;
   // Samples the study simulates in all (for progress and limits).
   std::int64_t (*samples)(const Study& study);
+  // What the study holds beyond its running statistics, for the up-front
+  // memory estimate (study/run/memory_estimate.h); nullptr: nothing (streamed).
+  std::vector<MemoryPart> (*memory)(const Study& study, const MemoryContext& context);
   // Runs the study and writes its reports.
   StudyOutcome (*run)(const Study& study, const StudyRunOptions& options);
 };

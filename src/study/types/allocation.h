@@ -23,6 +23,10 @@
 // reported with its interval.
 #pragma once
 
+#include <vector>
+
+#include "study/run/memory_estimate.h"
+
 #include "study/run/variant_runs.h"
 
 namespace posebudget {
@@ -34,5 +38,8 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
 // trust-region step, and the fresh verification.
 std::int64_t AllocationSamples(const Study& study);
 StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options);
+
+// What the study holds beyond its running statistics (StudyTypeEntry::memory).
+std::vector<MemoryPart> AllocationMemory(const Study& study, const MemoryContext& c);
 
 }  // namespace posebudget

@@ -300,4 +300,13 @@ StudyAnalysis AnalyseBudgetStudy(const Study& study, StudyProgress& progress) {
   return analysis;
 }
 
+std::vector<MemoryPart> BudgetMemory(const Study& study, const MemoryContext& c) {
+  // all-on and the B + mixes run (g + 2 blocks per output), and the Sobol
+  // design's copy of one output.
+  const std::uint64_t g = study.budget.group_names.size();
+  const std::uint64_t o = study.budget.metrics.size();
+  return {ValuesMemory((o + 1) * (g + 2), c.samples, c.holes, c.samples_key),
+          KeptMemory(2 * g + 2, c.per_run, "budget.groups", "runs")};
+}
+
 }  // namespace posebudget

@@ -11,6 +11,10 @@
 //   why Monte Carlo indices and not linear contributor percentages are used.
 #pragma once
 
+#include <vector>
+
+#include "study/run/memory_estimate.h"
+
 #include <string>
 #include <vector>
 
@@ -42,5 +46,8 @@ std::int64_t BudgetSamples(const Study& study);
 
 // One analysis of the budget study at its samples (see study/study_analysis.h).
 StudyAnalysis AnalyseBudgetStudy(const Study& study, StudyProgress& progress);
+
+// What the study holds beyond its running statistics (StudyTypeEntry::memory).
+std::vector<MemoryPart> BudgetMemory(const Study& study, const MemoryContext& c);
 
 }  // namespace posebudget

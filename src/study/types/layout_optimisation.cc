@@ -361,4 +361,12 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
   return outcome;
 }
 
+std::vector<MemoryPart> LayoutOptimisationMemory(const Study& study, const MemoryContext& c) {
+  const std::uint64_t e = static_cast<std::uint64_t>(LayoutOptimisationRuns(study));
+  const std::uint64_t m = study.layout_optimisation.metrics.size();
+  return {ValuesMemory(e * (m + 3), c.samples, c.holes, c.samples_key),
+          KeptMemory(e, c.per_run, "layout_optimisation.verify", "layouts"),
+          BootstrapMemory(c.samples, c.holes, c.threads, c.samples_key)};
+}
+
 }  // namespace posebudget

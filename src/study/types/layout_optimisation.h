@@ -8,6 +8,10 @@
 // conformance, not on the first-order model alone.
 #pragma once
 
+#include <vector>
+
+#include "study/run/memory_estimate.h"
+
 #include <string>
 
 #include "study/config/study.h"
@@ -24,5 +28,8 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
 // workpiece piece's syntax), with comments saying where it came from.
 std::string BestLayoutYaml(const std::vector<ReferenceHole>& holes,
                            const std::string& comment_lines);
+
+// What the study holds beyond its running statistics (StudyTypeEntry::memory).
+std::vector<MemoryPart> LayoutOptimisationMemory(const Study& study, const MemoryContext& c);
 
 }  // namespace posebudget

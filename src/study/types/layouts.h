@@ -11,6 +11,10 @@
 
 #include <vector>
 
+#include "study/run/memory_estimate.h"
+
+#include <vector>
+
 #include "geometry/types.h"
 #include "study/run/layout_runs.h"
 #include "study/run/study_analysis.h"
@@ -22,5 +26,8 @@ std::int64_t LayoutSamples(const Study& study);
 
 // One analysis of the layouts study at its samples (see study/study_analysis.h).
 StudyAnalysis AnalyseLayoutStudy(const Study& study, StudyProgress& progress);
+
+// What the study holds beyond its running statistics (StudyTypeEntry::memory).
+std::vector<MemoryPart> LayoutMemory(const Study& study, const MemoryContext& c);
 
 }  // namespace posebudget

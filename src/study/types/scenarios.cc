@@ -103,7 +103,6 @@ void CheckScenarios(Study* study) {
   }
 }
 
-
 std::int64_t ScenarioSamples(const Study& study) {
   return static_cast<std::int64_t>(study.scenarios.variants.size()) * study.samples;
 }
@@ -187,8 +186,8 @@ void ScenarioTables::WriteHeaders() {
   AddEstimateColumns(&header, "conformance_pct");
   header.insert(header.end(), {"open_loop_p50", "open_loop_p95"});
   for (const char* name : {"p95_diff", "p99_diff"}) AddEstimateColumns(&header, name);
-  for (const char* name : {"holes_conformance_pct", "holes_conformance_diff_pct",
-                           "mean_iterations", "mean_iterations_diff"}) {
+  for (const char* name : {"holes_conformance_pct", "holes_conformance_diff_pct", "mean_iterations",
+                           "mean_iterations_diff"}) {
     AddEstimateColumns(&header, name);
   }
   header.insert(header.end(), {"first_look_pct", "first_look_conformance_pct",
@@ -206,8 +205,8 @@ void ScenarioTables::WriteHeaders() {
 
 void ScenarioTables::Add(std::size_t s, const VariantResult& reference, const VariantResult& run) {
   const std::size_t metrics = settings_.metrics.size();
-  const ScenarioComparison c = CompareScenario(reference, run, holes_, settings_.confidence,
-                                               metrics, metrics + 1);
+  const ScenarioComparison c =
+      CompareScenario(reference, run, holes_, settings_.confidence, metrics, metrics + 1);
   std::vector<QuantileDifference> first_p95;
   for (std::size_t m = 0; m < metrics; ++m) {
     WriteMetricRow(s, m, reference, run, c, &first_p95);
@@ -262,9 +261,8 @@ void ScenarioTables::WriteMetricRow(std::size_t s, std::size_t m, const VariantR
                     std::to_string(settings_.variants.size()) + ", " +
                     std::to_string(settings_.bootstrap_resamples) + " resamples");
     d = PairedQuantileDifferences(reference.values[m], run.values[m], {0.95, 0.99},
-                                  settings_.bootstrap_resamples, settings_.confidence,
-                                  study_.seed, holes_, /*with_unpaired=*/false,
-                                  progress_.interrupt());
+                                  settings_.bootstrap_resamples, settings_.confidence, study_.seed,
+                                  holes_, /*with_unpaired=*/false, progress_.interrupt());
     progress_.ThrowIfInterrupted();
   }
   if (comparable && first_p95->empty()) first_p95->push_back(d[0]);
@@ -382,6 +380,14 @@ StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options
           << tables.summary_lines();
   outcome.summary = summary.str();
   return outcome;
+}
+
+std::vector<MemoryPart> ScenarioMemory(const Study& study, const MemoryContext& c) {
+  // The reference's run and the current one (ScenarioTables).
+  const std::uint64_t m = study.scenarios.metrics.size();
+  return {ValuesMemory(2 * (m + 2), c.samples, c.holes, c.samples_key),
+          KeptMemory(2, c.per_run, "scenarios.variants", "scenarios"),
+          BootstrapMemory(c.samples, c.holes, c.threads, c.samples_key)};
 }
 
 }  // namespace posebudget

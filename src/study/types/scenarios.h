@@ -10,6 +10,10 @@
 // reference holes change.
 #pragma once
 
+#include <vector>
+
+#include "study/run/memory_estimate.h"
+
 #include "study/run/variant_runs.h"
 
 namespace posebudget {
@@ -28,5 +32,8 @@ void CheckScenarios(Study* study);
 
 std::int64_t ScenarioSamples(const Study& study);
 StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options);
+
+// What the study holds beyond its running statistics (StudyTypeEntry::memory).
+std::vector<MemoryPart> ScenarioMemory(const Study& study, const MemoryContext& c);
 
 }  // namespace posebudget

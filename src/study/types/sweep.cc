@@ -450,4 +450,11 @@ StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress) {
   return analysis;
 }
 
+std::vector<MemoryPart> SweepMemory(const Study& study, const MemoryContext& c) {
+  // Every point's run statistics (and the bisection's), SweepSamples' runs.
+  const std::uint64_t points =
+      static_cast<std::uint64_t>(SweepSamples(study) / std::max<std::int64_t>(study.samples, 1));
+  return {KeptMemory(points, c.per_run, "sweep.parameters", "sweep points")};
+}
+
 }  // namespace posebudget

@@ -11,6 +11,10 @@
 // function, bisection is exact on it.
 #pragma once
 
+#include <vector>
+
+#include "study/run/memory_estimate.h"
+
 #include "study/run/study_analysis.h"
 #include "study/run/variant_runs.h"
 
@@ -19,5 +23,8 @@ namespace posebudget {
 std::int64_t SweepSamples(const Study& study);
 // One analysis of the sweep study at its samples (see study/study_analysis.h).
 StudyAnalysis AnalyseSweepStudy(const Study& study, StudyProgress& progress);
+
+// What the study holds beyond its running statistics (StudyTypeEntry::memory).
+std::vector<MemoryPart> SweepMemory(const Study& study, const MemoryContext& c);
 
 }  // namespace posebudget

@@ -18,6 +18,34 @@
 
 namespace posebudget {
 
+// One part of what a study holds at its peak: the key that drives it, the
+// part in words, and its bytes.
+struct MemoryPart {
+  std::string key;
+  std::string detail;
+  std::uint64_t bytes = 0;
+};
+
+// What a study type's parts are counted from (StudyTypeEntry::memory).
+struct MemoryContext {
+  std::uint64_t samples = 0;  // the most the study runs per variant
+  std::string samples_key;    // the key behind it: study.samples or study.precision.max_samples
+  std::uint64_t holes = 0;    // drill holes
+  int threads = 1;
+  std::uint64_t per_run = 0;  // bytes of one run's statistics (RunStatisticsBytes)
+};
+
+// Per-(sample, hole) value arrays held at once: `arrays` of `samples` x
+// `holes` doubles.
+MemoryPart ValuesMemory(std::uint64_t arrays, std::uint64_t samples, std::uint64_t holes,
+                        const std::string& key);
+// Run statistics kept, one per variant compared (beside the running ones).
+MemoryPart KeptMemory(std::uint64_t runs, std::uint64_t per_run, const std::string& key,
+                      const std::string& what);
+// The paired bootstrap's working copies: x and y once, then per thread.
+MemoryPart BootstrapMemory(std::uint64_t samples, std::uint64_t holes, int threads,
+                           const std::string& key);
+
 struct MemoryEstimate {
   std::uint64_t bytes = 0;
   // The key behind the largest part, e.g. "study.samples", "statistics"

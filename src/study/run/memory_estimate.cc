@@ -1,4 +1,4 @@
-#include "study/memory_estimate.h"
+#include "study/run/memory_estimate.h"
 
 #include <algorithm>
 #include <cctype>
@@ -9,8 +9,6 @@
 #include <vector>
 
 #include "io/input_error.h"
-#include "study/config/layout_optimisation_settings.h"
-#include "study/types/sweep.h"
 
 namespace posebudget {
 namespace {
@@ -23,113 +21,46 @@ constexpr std::uint64_t kProcessBytes = 24ull << 20;
 constexpr std::uint64_t kThreadBytes = 1ull << 20;
 constexpr std::uint64_t kDoubleBytes = sizeof(double);
 
-struct Part {
-  std::string key;
-  std::string detail;
-  std::uint64_t bytes = 0;
-};
+}  // namespace
 
-// Saturating arithmetic: absurd inputs (2^32 samples x 1000 holes) must
-// give a huge estimate, never a wrapped small one.
-std::uint64_t Times(std::uint64_t a, std::uint64_t b) {
-  if (a != 0 && b > UINT64_MAX / a) return UINT64_MAX;
-  return a * b;
-}
-std::uint64_t Plus(std::uint64_t a, std::uint64_t b) {
-  return b > UINT64_MAX - a ? UINT64_MAX : a + b;
-}
-
-std::string Count(std::uint64_t n) { return std::to_string(n); }
-
-// Per-(sample, hole) value arrays held at once: `arrays` of `samples` x
-// holes doubles.
-Part ValuesPart(std::uint64_t arrays, std::uint64_t samples, std::uint64_t holes,
-                const std::string& key) {
+MemoryPart ValuesMemory(std::uint64_t arrays, std::uint64_t samples, std::uint64_t holes,
+                        const std::string& key) {
   return {key,
           Count(arrays) + " arrays of " + Count(samples) + " samples x " + Count(holes) +
               " holes (doubles) for the paired comparisons and bootstraps",
           Times(Times(Times(arrays, samples), holes), kDoubleBytes)};
 }
 
-// Run statistics kept, one per variant compared (beside the running ones).
-Part KeptPart(std::uint64_t runs, std::uint64_t per_run, const std::string& key,
-              const std::string& what) {
+MemoryPart KeptMemory(std::uint64_t runs, std::uint64_t per_run, const std::string& key,
+                      const std::string& what) {
   return {key,
           Count(runs) + " " + what + "' statistics kept, " + FormatBytes(per_run) +
               " each (their histograms: see statistics)",
           Times(runs, per_run)};
 }
 
-// The paired bootstrap's working copies: x and y once, then per thread.
-Part BootstrapPart(std::uint64_t samples, std::uint64_t holes, int threads,
-                   const std::string& key) {
-  Part p = ValuesPart(2 * (static_cast<std::uint64_t>(threads) + 1), samples, holes, key);
+MemoryPart BootstrapMemory(std::uint64_t samples, std::uint64_t holes, int threads,
+                           const std::string& key) {
+  MemoryPart p = ValuesMemory(2 * (static_cast<std::uint64_t>(threads) + 1), samples, holes, key);
   p.detail = "the paired bootstrap's copies of two value arrays per thread (" + Count(samples) +
              " samples x " + Count(holes) + " holes)";
   return p;
 }
 
-std::vector<Part> StudyParts(const Study& study, int threads, std::uint64_t per_run) {
+namespace {
+
+std::vector<MemoryPart> StudyParts(const Study& study, int threads, std::uint64_t per_run) {
   // A study run to a precision (in rounds) may grow to its max_samples.
   const bool rounds = study.precision.enabled() && study.precision.max_samples > study.samples;
-  const std::uint64_t n = static_cast<std::uint64_t>(
+  MemoryContext context;
+  context.samples = static_cast<std::uint64_t>(
       std::max<std::int64_t>(rounds ? study.precision.max_samples : study.samples, 0));
-  const std::string samples_key = rounds ? "study.precision.max_samples" : "study.samples";
-  const std::uint64_t holes = study.cell.workpiece.drill_holes.size();
-  std::vector<Part> parts;
-  switch (study.type) {
-    case StudyType::kMonteCarlo:
-      break;  // streamed: only the running statistics
-    case StudyType::kBudget: {
-      const std::uint64_t g = study.budget.group_names.size();
-      const std::uint64_t o = study.budget.metrics.size();
-      // all-on and the B + mixes run (g + 2 blocks per output), and the
-      // Sobol design's copy of one output.
-      parts.push_back(ValuesPart((o + 1) * (g + 2), n, holes, samples_key));
-      parts.push_back(KeptPart(2 * g + 2, per_run, "budget.groups", "runs"));
-      break;
-    }
-    case StudyType::kLayouts: {
-      const std::uint64_t l = study.layouts.layouts.size();
-      const std::uint64_t m = study.layouts.metrics.size();
-      parts.push_back(ValuesPart((l + 1) * (m + 2), n, holes, samples_key));
-      parts.push_back(KeptPart(l + 1, per_run, "layouts.layouts", "layouts"));
-      parts.push_back(BootstrapPart(n, holes, threads, samples_key));
-      break;
-    }
-    case StudyType::kSweep: {
-      // Every point's run statistics (and the bisection's), SweepSamples' runs.
-      const std::uint64_t points = static_cast<std::uint64_t>(
-          SweepSamples(study) / std::max<std::int64_t>(study.samples, 1));
-      parts.push_back(KeptPart(points, per_run, "sweep.parameters", "sweep points"));
-      break;
-    }
-    case StudyType::kLayoutOptimisation: {
-      const std::uint64_t e = static_cast<std::uint64_t>(LayoutOptimisationRuns(study));
-      const std::uint64_t m = study.layout_optimisation.metrics.size();
-      parts.push_back(ValuesPart(e * (m + 3), n, holes, samples_key));
-      parts.push_back(KeptPart(e, per_run, "layout_optimisation.verify", "layouts"));
-      parts.push_back(BootstrapPart(n, holes, threads, samples_key));
-      break;
-    }
-    case StudyType::kScenarios: {
-      // The reference's run and the current one (scenario_study.cc).
-      const std::uint64_t m = study.scenarios.metrics.size();
-      parts.push_back(ValuesPart(2 * (m + 2), n, holes, samples_key));
-      parts.push_back(KeptPart(2, per_run, "scenarios.variants", "scenarios"));
-      parts.push_back(BootstrapPart(n, holes, threads, samples_key));
-      break;
-    }
-    case StudyType::kAllocation: {
-      const std::int64_t v = study.allocation.verification_samples;
-      const bool fresh = v > study.samples;
-      const std::uint64_t most = fresh ? static_cast<std::uint64_t>(v) : n;
-      parts.push_back(
-          ValuesPart(1, most, holes, fresh ? "allocation.verification_samples" : "study.samples"));
-      break;
-    }
-  }
-  return parts;
+  context.samples_key = rounds ? "study.precision.max_samples" : "study.samples";
+  context.holes = study.cell.workpiece.drill_holes.size();
+  context.threads = threads;
+  context.per_run = per_run;
+  const auto memory = StudyTypeOf(study.type).memory;
+  return memory ? memory(study, context) : std::vector<MemoryPart>{};
 }
 
 }  // namespace
@@ -153,7 +84,7 @@ MemoryEstimate EstimateStudyMemory(const Study& study, int threads) {
   threads = std::max(threads, 1);
   const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
   const std::uint64_t per_run = RunStatisticsBytes(holes, study.resolution);
-  std::vector<Part> parts = StudyParts(study, threads, per_run);
+  std::vector<MemoryPart> parts = StudyParts(study, threads, per_run);
   // A run in progress: a histogram set per thread and the run's total.
   parts.push_back({"statistics",
                    Count(static_cast<std::uint64_t>(threads) + 1) +
@@ -164,8 +95,8 @@ MemoryEstimate EstimateStudyMemory(const Study& study, int threads) {
   parts.push_back({"process", "the process and " + std::to_string(threads) + " threads",
                    kProcessBytes + Times(static_cast<std::uint64_t>(threads), kThreadBytes)});
   MemoryEstimate estimate;
-  const Part* largest = &parts.front();
-  for (const Part& p : parts) {
+  const MemoryPart* largest = &parts.front();
+  for (const MemoryPart& p : parts) {
     estimate.bytes = Plus(estimate.bytes, p.bytes);
     if (p.bytes > largest->bytes) largest = &p;
   }
