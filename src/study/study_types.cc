@@ -33,7 +33,7 @@ void ReadLayoutOptimisationSection(const ConfigReader& r, Study* study) {
   ReadLayoutOptimisation(r, *study, &study->layout_optimisation);
 }
 void ReadScenarios(const ConfigReader& r, Study* study) {
-  ReadScenarioSettings(r, *study, &study->scenarios);
+  ReadScenarioSettings(r, &study->scenarios);
 }
 void ReadAllocation(const ConfigReader& r, Study* study) {
   ReadAllocationSettings(r, *study, &study->allocation);
@@ -60,7 +60,8 @@ const StudyTypeEntry kStudyTypes[] = {
      LayoutOptimisationSamples, LayoutOptimisationMemory, RunLayoutOptimisationStudy},
     {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, CheckScenarios, 1, false, {},
      ScenarioSamples, ScenarioMemory, RunScenarioStudy},
-    {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, nullptr, 1, false, {},
+    {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, CheckAllocation, 1, false,
+     {},
      AllocationSamples, AllocationMemory, RunAllocationStudy},
 };
 // clang-format on

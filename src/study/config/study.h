@@ -80,6 +80,10 @@ struct ScenarioVariant {
   std::string name;
   std::string description;
   ConfigNode overrides;  // a map of study keys (pieces, compensation, spec, ...)
+  // Where a check of the scenario read as a study points (its override, or
+  // its name when it has none), after ReadStudy.
+  SourceMark mark;
+  std::string key_path;
 };
 struct ScenarioSettings {
   std::vector<ScenarioVariant> variants;

@@ -40,9 +40,10 @@ struct StudyTypeEntry {
   // Reads the type's section into `study` (everything before it is read).
   // Throws ConfigError naming the key.
   void (*read_settings)(const ConfigReader& section, Study* study);
-  // Checks the variants the type will run (sweep points, scenarios: each
-  // read again as a plain study) and adds their warnings; LoadStudy runs it
-  // after ReadStudy. nullptr: none.
+  // Checks the variants the type will run (sweep points, scenarios,
+  // allocation corners: each read again as a plain study) and adds their
+  // warnings; LoadStudy runs it after ReadStudy, so that ReadStudy never
+  // reaches itself. nullptr: none.
   void (*check)(Study* study);
   std::int64_t min_samples;  // of study.samples
   // study.precision: whether the type runs to a precision, and the figures

@@ -226,16 +226,19 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
     search(ConfigReader(empty, r.KeyPath("search"),
                         r.resolved() ? &r.resolved()->Set("search", ConfigNode::Map()) : nullptr));
   }
-  // Both corners of the box must be valid studies (a bound outside what the
-  // key accepts is caught here, before any work).
+}
+
+// Both corners of the box must be valid studies (a bound outside what the
+// key accepts is caught here, after ReadStudy and before any work).
+void CheckAllocation(Study* study) {
   for (const bool upper : {false, true}) {
     std::vector<double> values;
-    for (const AllocationParameter& p : settings->parameters) {
+    for (const AllocationParameter& p : study->allocation.parameters) {
       const auto [lower_value, upper_value] = WrittenBounds(p);
       values.push_back(upper ? upper_value : lower_value);
     }
     try {
-      AllocationPoint(study, values, study.seed, study.samples);
+      AllocationPoint(*study, values, study->seed, study->samples);
     } catch (const InputError& e) {
       throw InputError(std::string(e.what()) + " (allocation: every parameter at its " +
                        (upper ? "upper" : "lower") + " bound)");

@@ -36,6 +36,10 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
 
 // The most samples the allocation may simulate: the design runs, one per
 // trust-region step, and the fresh verification.
+// The allocation type's check, after ReadStudy: the study with every
+// parameter at its lower, then its upper bound is valid.
+void CheckAllocation(Study* study);
+
 std::int64_t AllocationSamples(const Study& study);
 StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options);
 

@@ -35,7 +35,7 @@ std::string Signed(double value, int decimals) {
 
 }  // namespace
 
-void ReadScenarioSettings(const ConfigReader& r, const Study& study, ScenarioSettings* settings) {
+void ReadScenarioSettings(const ConfigReader& r, ScenarioSettings* settings) {
   settings->metrics = ReadMetrics(r, "metrics", kDefaultScenarioMetrics);
   settings->bootstrap_resamples =
       static_cast<int>(r.Integer("bootstrap_resamples", 400, InRange(1, 100000)));
@@ -56,20 +56,12 @@ void ReadScenarioSettings(const ConfigReader& r, const Study& study, ScenarioSet
     } else {
       variant.overrides = ConfigNode::Map();  // the study as it is
     }
+    // Read as a study by CheckScenarios, after ReadStudy.
+    const bool has_override = v.Has("override");
+    const char* key = has_override ? "override" : "name";
+    variant.mark = v.Node(key)->mark;
+    variant.key_path = v.KeyPath(key);
     settings->variants.push_back(variant);
-    // Validated now, as a sweep point is: the whole study read again.
-    const Study read = ReadScenarioStudy(study, settings->variants.size() - 1);
-    // Paired differences and the per-hole map compare hole by hole.
-    const auto& own = study.cell.workpiece.drill_holes;
-    const auto& theirs = read.cell.workpiece.drill_holes;
-    bool same = own.size() == theirs.size();
-    for (std::size_t h = 0; same && h < own.size(); ++h) same = own[h].id == theirs[h].id;
-    if (!same) {
-      v.Fail(v.Has("override") ? "override" : "name",
-             "a scenario must keep the study's drill holes (the same ids in the same order): its "
-             "figures are compared with the first scenario's hole by hole (scenario '" +
-                 variant.name + "')");
-    }
   });
   if (settings->variants.empty()) r.Fail("variants", "at least one scenario is needed");
 }
@@ -86,18 +78,34 @@ Study ReadScenarioStudy(const Study& study, std::size_t index) {
   }
 }
 
-// A scenario's own values (its override, the pieces it swaps in) and its
-// reachability are warned about as the study's are, naming the scenario; a
-// warning the study itself gives is not repeated.
+// Each scenario read as a study, as a sweep point is (the whole validation),
+// and kept to the study's drill holes. Its own values (its override, the
+// pieces it swaps in) and its reachability are warned about as the study's
+// are, naming the scenario; a warning the study itself gives is not
+// repeated.
 void CheckScenarios(Study* study) {
   for (std::size_t i = 0; i < study->scenarios.variants.size(); ++i) {
-    for (StudyWarning warning : ReadScenarioStudy(*study, i).warnings) {
+    const ScenarioVariant& variant = study->scenarios.variants[i];
+    Study read = ReadScenarioStudy(*study, i);
+    // Paired differences and the per-hole map compare hole by hole.
+    const auto& own = study->cell.workpiece.drill_holes;
+    const auto& theirs = read.cell.workpiece.drill_holes;
+    bool same = own.size() == theirs.size();
+    for (std::size_t h = 0; same && h < own.size(); ++h) same = own[h].id == theirs[h].id;
+    if (!same) {
+      throw ConfigError(
+          variant.mark, variant.key_path,
+          "a scenario must keep the study's drill holes (the same ids in the same order): its "
+          "figures are compared with the first scenario's hole by hole (scenario '" +
+              variant.name + "')");
+    }
+    for (StudyWarning warning : read.warnings) {
       const std::string text = warning.Text("warning");
       if (std::any_of(study->warnings.begin(), study->warnings.end(),
                       [&](const StudyWarning& w) { return w.Text("warning") == text; })) {
         continue;
       }
-      warning.message += " (scenario '" + study->scenarios.variants[i].name + "')";
+      warning.message += " (scenario '" + variant.name + "')";
       study->warnings.push_back(warning);
     }
   }

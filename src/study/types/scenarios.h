@@ -20,7 +20,7 @@ namespace posebudget {
 
 // Reads the `scenarios` section; each variant is validated by reading the
 // study with its override applied (errors name the scenario).
-void ReadScenarioSettings(const ConfigReader& r, const Study& study, ScenarioSettings* settings);
+void ReadScenarioSettings(const ConfigReader& r, ScenarioSettings* settings);
 
 // The study with scenario `index`'s override applied, as a plain Monte Carlo
 // study.
