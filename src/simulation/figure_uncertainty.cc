@@ -23,6 +23,12 @@ Estimate PanelMean(const RunStatistics& s, Stage stage, Metric metric, double co
       .mean.Around(stat.count() > 0 ? stat.moments().Mean() : 0.0, confidence);
 }
 
+Estimate PanelStd(const RunStatistics& s, Stage stage, Metric metric, double confidence) {
+  const MetricStatistics& stat = s.Panel(stage, metric);
+  return Figures(s, stage, metric)
+      .sd.Around(stat.count() > 1 ? stat.moments().StandardDeviation() : 0.0, confidence);
+}
+
 Estimate PanelQuantile(const RunStatistics& s, Stage stage, Metric metric, std::size_t quantile,
                        double confidence) {
   const MetricStatistics& stat = s.Panel(stage, metric);
@@ -96,6 +102,92 @@ Estimate HoleMeanIterations(const RunStatistics& s, int hole, double confidence)
 Estimate HoleConformancePct(const RunStatistics& s, int hole, double confidence) {
   const HoleCounts& counts = s.Counts(hole);
   return PercentOfIid(counts.conforming, counts.attempts, confidence);
+}
+
+namespace {
+
+Estimate PanelPpm(const AxisCapability& c, const BatchMeans& batches, double confidence) {
+  const std::int64_t events = c.below + c.above;
+  const double n = static_cast<double>(c.moments.count());
+  const double value = 1e6 * static_cast<double>(events) / n;
+  if (static_cast<double>(events) >= kMinTailValuesPerBatch * batches.batches() &&
+      batches.StandardUncertainty()) {
+    Estimate e = batches.Around(value, confidence);
+    e.ci_lo = std::max(0.0, *e.ci_lo);
+    return e;
+  }
+  Estimate e;
+  e.value = value;
+  e.flag = "fewer_than_" + std::to_string(static_cast<int>(kMinTailValuesPerBatch)) +
+           "_events_per_batch";
+  if (c.samples < kMinSamplesForUncertainty) return e;
+  const ProportionInterval w = ClopperPearsonInterval(c.samples_beyond, c.samples, confidence);
+  const double per_sample = n / static_cast<double>(c.samples);
+  e.ci_lo = std::min(value, 1e6 * w.lo / per_sample);
+  e.ci_hi = std::max(value, 1e6 * w.hi);
+  return e;
+}
+
+// Ppk = min(Cpu, Cpl) is not smooth where the mean is centred (a common
+// case), and its estimate is biased low there: an interval around it misses
+// from above. The interval is instead [min(Cpu_lo, Cpl_lo), min(Cpu_hi,
+// Cpl_hi)] from the batch-means intervals of the smooth Cpu and Cpl (it
+// covers when both of theirs do on the side that matters); u is the batch
+// means u of Ppk itself.
+Estimate PpkEstimate(const PanelBatches::Capability& batches, const AxisCapability& c,
+                     double lower_limit, double upper_limit, double confidence) {
+  const double mean = c.moments.Mean();
+  const double sd3 = 3.0 * c.moments.StandardDeviation();
+  const double cpu = (upper_limit - mean) / sd3;
+  const double cpl = (mean - lower_limit) / sd3;
+  Estimate e = batches.ppk.Around(std::min(cpu, cpl), confidence);
+  const Estimate upper = batches.cpu.Around(cpu, confidence);
+  const Estimate lower = batches.cpl.Around(cpl, confidence);
+  if (!e.u || !upper.u || !lower.u) return e;
+  e.ci_lo = std::min(*upper.ci_lo, *lower.ci_lo);
+  e.ci_hi = std::min(*upper.ci_hi, *lower.ci_hi);
+  return e;
+}
+
+}  // namespace
+
+Estimate Capability(const RunStatistics& s, CapabilityFigure figure, int hole, int axis,
+                    double confidence) {
+  const std::size_t a = static_cast<std::size_t>(axis);
+  const bool panel = hole == kPanelScope;
+  const AxisCapability& c =
+      panel ? s.PanelCapability()[a] : s.HoleCapability(hole)[a];
+  const PanelBatches::Capability& batches =
+      panel ? s.batches().capability[a]
+            : s.batches().hole_capability[static_cast<std::size_t>(hole)][a];
+  const std::int64_t n = c.moments.count();
+  switch (figure) {
+    case CapabilityFigure::kMean:
+      return panel ? batches.mean.Around(n > 0 ? c.moments.Mean() : 0.0, confidence)
+                   : MeanOfIid(c.moments, confidence);
+    case CapabilityFigure::kStd:
+      return batches.sd.Around(n > 1 ? c.moments.StandardDeviation() : 0.0, confidence);
+    case CapabilityFigure::kPpk: {
+      const double ppk = Ppk(c, s.spec().LowerLimit(axis), s.spec().UpperLimit(axis));
+      if (std::isnan(ppk)) {
+        Estimate e;
+        e.value = ppk;
+        e.flag = "zero_spread";
+        return e;
+      }
+      return PpkEstimate(batches, c, s.spec().LowerLimit(axis), s.spec().UpperLimit(axis),
+                         confidence);
+    }
+    case CapabilityFigure::kPpmOutOfSpec:
+      if (panel) return PanelPpm(c, batches.ppm, confidence);
+      Estimate e = PercentOfIid(c.below + c.above, n, confidence);
+      for (std::optional<double>* x : {&e.u, &e.ci_lo, &e.ci_hi}) {
+        if (*x) **x *= 1e4;
+      }
+      e.value *= 1e4;
+      return e;
+  }
+  return {};
 }
 
 }  // namespace posebudget

@@ -16,6 +16,7 @@ namespace posebudget {
 
 // Panel figures (batch means); `quantile` indexes kPanelQuantiles.
 Estimate PanelMean(const RunStatistics& s, Stage stage, Metric metric, double confidence);
+Estimate PanelStd(const RunStatistics& s, Stage stage, Metric metric, double confidence);
 Estimate PanelQuantile(const RunStatistics& s, Stage stage, Metric metric, std::size_t quantile,
                        double confidence);
 // Empty u (flag "no_spec_limit") for a metric without a limit.
@@ -32,5 +33,28 @@ Estimate HoleQuantile(const RunStatistics& s, int hole, Metric metric, double p,
 // Corrections per drilled sample of the hole.
 Estimate HoleMeanIterations(const RunStatistics& s, int hole, double confidence);
 Estimate HoleConformancePct(const RunStatistics& s, int hole, double confidence);
+
+// Capability of the compensated residual along `axis` (capability.csv), of
+// the panel (hole = kPanelScope) or of one hole.
+// - mean: panel batch means; one hole i.i.d. (Student t);
+// - std, ppk: batch means (panel and hole: a batch's sd and Ppk from its
+//   whole samples); Ppk's interval is [min(Cpu_lo, Cpl_lo), min(Cpu_hi,
+//   Cpl_hi)] from the batch intervals of the smooth Cpu and Cpl (Ppk's
+//   estimate is biased low when the mean is centred, where min() has its
+//   kink); a Ppk without spread is NaN, flag "zero_spread";
+// - ppm out of spec: one hole, the Wilson interval over its samples (one
+//   trial each), u = width / (2 z), so never 0 at 0 events. The panel:
+//   batch means when the events average at least kMinTailValuesPerBatch
+//   per batch; else no u (flag "fewer_than_5_events_per_batch") and
+//   distribution-free bounds with the sample as the unit: of the
+//   Clopper-Pearson interval [q_lo, q_hi] of the samples with an event,
+//   1e6 [q_lo / m, q_hi], m the hole-samples per sample (the ppm per
+//   hole-sample lies between P(event in a sample) / m and P(event in a
+//   sample), however the holes of a sample correlate). Zero events give
+//   [0, 1e6 q_hi], never a zero-width interval.
+constexpr int kPanelScope = -1;
+enum class CapabilityFigure { kMean, kStd, kPpk, kPpmOutOfSpec };
+Estimate Capability(const RunStatistics& s, CapabilityFigure figure, int hole, int axis,
+                    double confidence);
 
 }  // namespace posebudget

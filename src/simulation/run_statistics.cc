@@ -84,6 +84,14 @@ double CapabilityValue(const HoleResidual& r, int axis) {
   return axis == 0 ? r.position_x_mm : axis == 1 ? r.position_y_mm : r.position_normal_mm;
 }
 
+double Ppk(const AxisCapability& c, double lower, double upper) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (c.moments.count() < 2) return nan;
+  const double mean = c.moments.Mean();
+  const double sd = c.moments.StandardDeviation();
+  return sd > 0.0 ? std::min(upper - mean, mean - lower) / (3.0 * sd) : nan;
+}
+
 HistogramLayout HistogramResolution::ForHole(Metric metric) const {
   HistogramLayout layout = For(metric);
   layout.bin_width *= hole_bin_factor;
@@ -149,6 +157,8 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
     frame_rotation_[f].Add(RadToDeg(frames[f]->rotation_angle_rad));
   }
   if (sample.holes.size() != holes_.size()) throw std::logic_error("hole count mismatch");
+  bool drilled_any = false;
+  std::array<bool, kCapabilityAxes> beyond_any{};
   for (std::size_t i = 0; i < sample.holes.size(); ++i) {
     const HoleOutcome& hole = sample.holes[i];
     HoleCounts& counts = counts_[i];
@@ -170,12 +180,18 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
       ++converged_after_[static_cast<std::size_t>(hole.corrections)];
     }
     counts.conforming += spec_.Conforms(hole.compensated);
-    for (int a = 0; a < kCapabilityAxes; ++a) {
-      const double x = CapabilityValue(hole.compensated, a);
-      const double lower = spec_.LowerLimit(a);
-      const double upper = spec_.UpperLimit(a);
-      hole_capability_[i][static_cast<std::size_t>(a)].Add(x, lower, upper);
-      panel_capability_[static_cast<std::size_t>(a)].Add(x, lower, upper);
+    drilled_any = true;
+    for (std::size_t a = 0; a < kCapabilityAxes; ++a) {
+      const int axis = static_cast<int>(a);
+      const double x = CapabilityValue(hole.compensated, axis);
+      const double lower = spec_.LowerLimit(axis);
+      const double upper = spec_.UpperLimit(axis);
+      AxisCapability& own = hole_capability_[i][a];
+      const bool beyond = own.Add(x, lower, upper);
+      ++own.samples;
+      own.samples_beyond += beyond;
+      panel_capability_[a].Add(x, lower, upper);
+      beyond_any[a] = beyond_any[a] || beyond;
     }
     const HoleResidual* stages[kStageCount] = {&hole.open_loop, &hole.apparent, &hole.compensated};
     for (int m = 0; m < kMetricCount; ++m) {
@@ -183,6 +199,10 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
       for (int s = 0; s < kStageCount; ++s) panel_[s][m].Add(MetricValue(*stages[s], metric));
       holes_[i][m].Add(MetricValue(hole.compensated, metric));
     }
+  }
+  for (std::size_t a = 0; a < kCapabilityAxes; ++a) {
+    panel_capability_[a].samples += drilled_any;
+    panel_capability_[a].samples_beyond += beyond_any[a];
   }
 }
 
@@ -244,6 +264,7 @@ void PanelBatches::Record(const RunStatistics& block) {
       Figures& f = panel[static_cast<std::size_t>(s)][static_cast<std::size_t>(m)];
       const double n = static_cast<double>(stat.count());
       f.mean.Add(stat.count() > 0 ? stat.moments().Mean() : nan);
+      f.sd.Add(stat.count() > 1 ? stat.moments().StandardDeviation() : nan);
       for (std::size_t q = 0; q < kPanelQuantiles.size(); ++q) {
         const double p = kPanelQuantiles[q];
         const bool enough = std::min(p, 1.0 - p) * n >= kMinTailValuesPerBatch;
@@ -259,12 +280,25 @@ void PanelBatches::Record(const RunStatistics& block) {
   holes_conformance_pct.Add(counts.attempts > 0 ? 100.0 * static_cast<double>(counts.conforming) /
                                                       static_cast<double>(counts.attempts)
                                                 : nan);
-  for (int a = 0; a < kCapabilityAxes; ++a) {
-    const AxisCapability& c = block.PanelCapability()[static_cast<std::size_t>(a)];
+  const SpecLimits& spec = block.spec();
+  auto record = [&](Capability& f, const AxisCapability& c, int axis) {
     const std::int64_t n = c.moments.count();
-    capability_mean[static_cast<std::size_t>(a)].Add(n > 0 ? c.moments.Mean() : nan);
-    capability_ppm[static_cast<std::size_t>(a)].Add(
-        n > 0 ? 1e6 * static_cast<double>(c.below + c.above) / static_cast<double>(n) : nan);
+    f.mean.Add(n > 0 ? c.moments.Mean() : nan);
+    f.sd.Add(n > 1 ? c.moments.StandardDeviation() : nan);
+    const double ppk = Ppk(c, spec.LowerLimit(axis), spec.UpperLimit(axis));
+    const double sd3 = std::isnan(ppk) ? nan : 3.0 * c.moments.StandardDeviation();
+    f.ppk.Add(ppk);
+    f.cpu.Add((spec.UpperLimit(axis) - c.moments.Mean()) / sd3);
+    f.cpl.Add((c.moments.Mean() - spec.LowerLimit(axis)) / sd3);
+    f.ppm.Add(n > 0 ? 1e6 * static_cast<double>(c.below + c.above) / static_cast<double>(n) : nan);
+  };
+  hole_capability.resize(static_cast<std::size_t>(block.hole_count()));
+  for (std::size_t a = 0; a < kCapabilityAxes; ++a) {
+    const int axis = static_cast<int>(a);
+    record(capability[a], block.PanelCapability()[a], axis);
+    for (int h = 0; h < block.hole_count(); ++h) {
+      record(hole_capability[static_cast<std::size_t>(h)][a], block.HoleCapability(h)[a], axis);
+    }
   }
   mean_iterations.Add(counts.drilled > 0 ? static_cast<double>(counts.corrections) /
                                                static_cast<double>(counts.drilled)

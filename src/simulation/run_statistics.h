@@ -62,21 +62,34 @@ struct SpecLimits {
 constexpr int kCapabilityAxes = 3;  // Tag X, Tag Y, normal (countersink depth)
 const char* CapabilityAxisName(int axis);
 double CapabilityValue(const HoleResidual& r, int axis);
+// `samples`, `samples_beyond`: the samples that drilled a hole of the set
+// and those with at least one of them beyond a limit (the panel's unit of
+// independence, for the rare-event bounds; for one hole they equal n and
+// below + above).
 struct AxisCapability {
   ExactMoments moments;
   std::int64_t below = 0;
   std::int64_t above = 0;
-  void Add(double x, double lower, double upper) {
+  std::int64_t samples = 0;
+  std::int64_t samples_beyond = 0;
+  // Returns whether x is beyond a limit.
+  bool Add(double x, double lower, double upper) {
     moments.Add(x);
     below += x < lower;
     above += x > upper;
+    return x < lower || x > upper;
   }
   void Merge(const AxisCapability& o) {
     moments.Merge(o.moments);
     below += o.below;
     above += o.above;
+    samples += o.samples;
+    samples_beyond += o.samples_beyond;
   }
 };
+// Ppk = min(upper - mean, mean - lower) / (3 sd); NaN without spread (fewer
+// than 2 values, sd 0 or unknown).
+double Ppk(const AxisCapability& c, double lower, double upper);
 using CapabilitySet = std::array<AxisCapability, kCapabilityAxes>;
 
 // Histogram layouts; quantiles are exact to one bin. Per-hole histograms
@@ -123,15 +136,26 @@ class RunStatistics;
 struct PanelBatches {
   struct Figures {
     BatchMeans mean;
+    BatchMeans sd;
     std::array<BatchMeans, kPanelQuantiles.size()> quantiles;
     BatchMeans conformance_pct;
   };
   std::array<std::array<Figures, kMetricCount>, kStageCount> panel;
   BatchMeans holes_conformance_pct;  // hole-samples within every limit
   BatchMeans mean_iterations;        // corrections per drilled hole
-  // Per capability axis: the signed mean (bias) and the ppm out of spec.
-  std::array<BatchMeans, kCapabilityAxes> capability_mean;
-  std::array<BatchMeans, kCapabilityAxes> capability_ppm;
+  // Per capability axis: the signed mean (bias), sd, Ppk and the ppm out of
+  // spec, of the panel and of every hole (capability.csv takes a hole's sd
+  // and Ppk from its batches; its mean and ppm are i.i.d. over samples).
+  struct Capability {
+    BatchMeans mean;
+    BatchMeans sd;
+    BatchMeans ppk;
+    BatchMeans cpu;  // (upper - mean) / (3 sd), for Ppk's interval
+    BatchMeans cpl;  // (mean - lower) / (3 sd)
+    BatchMeans ppm;
+  };
+  std::array<Capability, kCapabilityAxes> capability;
+  std::vector<std::array<Capability, kCapabilityAxes>> hole_capability;
   int blocks = 0;
   void Record(const RunStatistics& block);
 };

@@ -91,6 +91,33 @@ double Histogram::Quantile(double p, double min, double max) const {
   return std::numeric_limits<double>::infinity();  // among the overflow values
 }
 
+std::vector<double> Histogram::OrderStatistics(std::int64_t first, std::int64_t last,
+                                               double min, double max) const {
+  if (first < 1 || last < first || last > count_) {
+    throw std::out_of_range("histogram: order statistic ranks outside 1..n");
+  }
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(last - first + 1));
+  std::int64_t below = 0;
+  std::int64_t k = first;
+  for (std::size_t i = 0; i < counts_.size() && k <= last; ++i) {
+    const std::int64_t c = counts_[i];
+    if (c == 0 || below + c < k) {
+      below += c;
+      continue;
+    }
+    const double lo = LowerEdge(i);
+    const double hi = LowerEdge(i + 1);
+    for (; k <= last && k <= below + c; ++k) {
+      const double j = static_cast<double>(k - below);
+      out.push_back(std::clamp(lo + (hi - lo) * (j - 0.5) / static_cast<double>(c), min, max));
+    }
+    below += c;
+  }
+  out.resize(static_cast<std::size_t>(last - first + 1), std::numeric_limits<double>::infinity());
+  return out;
+}
+
 double Histogram::ResolutionAt(double x) const {
   const std::size_t bin = BinOf(std::clamp(x, 0.0, std::nextafter(kMaxValue, 0.0)));
   return LowerEdge(bin + 1) - LowerEdge(bin);

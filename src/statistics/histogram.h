@@ -51,6 +51,11 @@ class Histogram {
   // the exact extremes, to clamp the interpolation. 0 when empty; +infinity
   // when the quantile falls among the overflow values.
   double Quantile(double p, double min, double max) const;
+  // The order statistics of ranks first..last (1-based, first <= last <=
+  // count()), located and interpolated as Quantile() does: one pass over
+  // the bins. +infinity for a rank among the overflow values.
+  std::vector<double> OrderStatistics(std::int64_t first, std::int64_t last, double min,
+                                      double max) const;
   // The width of the bin holding `x`: the quantile's resolution there.
   double ResolutionAt(double x) const;
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <stdexcept>
 
 namespace posebudget {
@@ -126,43 +128,173 @@ Estimate MeanOfIid(const ExactMoments& moments, double confidence) {
   return e;
 }
 
-Estimate PercentOfIid(std::int64_t k, std::int64_t n, double confidence) {
-  if (n < kMinSamplesForUncertainty) {
-    return TooFew(n > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(n) : 0.0);
-  }
+ProportionInterval WilsonInterval(std::int64_t k, std::int64_t n, double z) {
   const double nn = static_cast<double>(n);
   const double p = static_cast<double>(k) / nn;
-  const double z = NormalQuantile(0.5 * (1.0 + confidence));
-  Estimate e;
-  e.value = 100.0 * p;
-  e.u = 100.0 * std::sqrt(p * (1.0 - p) / nn);
-  // Wilson score interval.
   const double z2 = z * z;
   const double centre = (p + z2 / (2.0 * nn)) / (1.0 + z2 / nn);
   const double half = z / (1.0 + z2 / nn) * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
   // At k = 0 (k = n) the bound is 0 (1) exactly; rounding would leave 1e-13.
-  e.ci_lo = k == 0 ? 0.0 : 100.0 * std::max(0.0, centre - half);
-  e.ci_hi = k == n ? 100.0 : 100.0 * std::min(1.0, centre + half);
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
+}
+
+namespace {
+
+// The x with I_x(a, b) = target, by bisection (I rises with x).
+double InverseIncompleteBeta(double target, double a, double b) {
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-14 * std::max(hi, 1e-300); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (RegularizedIncompleteBeta(mid, a, b) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+ProportionInterval ClopperPearsonInterval(std::int64_t k, std::int64_t n, double confidence) {
+  const double tail = 0.5 * (1.0 - confidence);
+  const double kk = static_cast<double>(k);
+  const double nn = static_cast<double>(n);
+  return {k == 0 ? 0.0 : InverseIncompleteBeta(tail, kk, nn - kk + 1.0),
+          k == n ? 1.0 : InverseIncompleteBeta(1.0 - tail, kk + 1.0, nn - kk)};
+}
+
+Estimate PercentOfIid(std::int64_t k, std::int64_t n, double confidence) {
+  if (n < kMinSamplesForUncertainty) {
+    return TooFew(n > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(n) : 0.0);
+  }
+  const double z = NormalQuantile(0.5 * (1.0 + confidence));
+  const ProportionInterval w = WilsonInterval(k, n, z);
+  Estimate e;
+  e.value = 100.0 * static_cast<double>(k) / static_cast<double>(n);
+  e.ci_lo = 100.0 * w.lo;
+  e.ci_hi = 100.0 * w.hi;
+  e.u = 100.0 * (w.hi - w.lo) / (2.0 * z);
   return e;
 }
+
+double RegularizedIncompleteBeta(double x, double a, double b) {
+  if (!(a > 0.0 && b > 0.0) || !(x >= 0.0 && x <= 1.0)) {
+    throw std::invalid_argument("RegularizedIncompleteBeta: need a, b > 0 and x in [0, 1]");
+  }
+  if (x == 0.0 || x == 1.0) return x;
+  // The continued fraction converges fast for x < (a + 1) / (a + b + 2);
+  // beyond, I_x(a, b) = 1 - I_{1-x}(b, a).
+  if (x > (a + 1.0) / (a + b + 2.0)) return 1.0 - RegularizedIncompleteBeta(1.0 - x, b, a);
+  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+                                a * std::log(x) + b * std::log1p(-x)) / a;
+  // Lentz's method on the continued fraction (NR 6.4.5).
+  constexpr double kTiny = 1e-300;
+  double c = 1.0;
+  double d = 1.0 - (a + b) * x / (a + 1.0);
+  d = 1.0 / (std::abs(d) < kTiny ? kTiny : d);
+  double f = d;
+  for (int m = 1; m < 100000; ++m) {
+    for (int half = 0; half < 2; ++half) {
+      const double mm = m;
+      const double num = half == 0 ? mm * (b - mm) * x / ((a + 2 * mm - 1) * (a + 2 * mm))
+                                   : -(a + mm) * (a + b + mm) * x / ((a + 2 * mm) * (a + 2 * mm + 1));
+      d = 1.0 + num * d;
+      d = 1.0 / (std::abs(d) < kTiny ? kTiny : d);
+      c = 1.0 + num / c;
+      if (std::abs(c) < kTiny) c = kTiny;
+      const double delta = c * d;
+      f *= delta;
+      if (half == 1 && std::abs(delta - 1.0) < 1e-15) return front * f;
+    }
+  }
+  return front * f;
+}
+
+namespace {
+
+// P(Binomial(n, p) >= k).
+double BinomialAtLeast(std::int64_t k, std::int64_t n, double p) {
+  if (k <= 0) return 1.0;
+  if (k > n) return 0.0;
+  return RegularizedIncompleteBeta(p, static_cast<double>(k), static_cast<double>(n - k + 1));
+}
+
+// The exact distribution-free ranks of a quantile interval: r the largest
+// rank with P(K < r) <= tail, s the smallest with P(K >= s) <= tail, for
+// K ~ Binomial(n, p) (the values below the true quantile). r may be 0 and
+// s may be n + 1: no order statistic bounds the interval on that side.
+std::pair<std::int64_t, std::int64_t> QuantileRanks(std::int64_t n, double p, double tail) {
+  const double nn = static_cast<double>(n);
+  const double spread = 4.0 * std::sqrt(nn * p * (1.0 - p)) + 2.0;
+  // P(K < r) = 1 - P(K >= r) rises with r: step down from above.
+  std::int64_t r = std::min<std::int64_t>(n, static_cast<std::int64_t>(nn * p + spread));
+  while (r > 0 && 1.0 - BinomialAtLeast(r, n, p) > tail) --r;
+  // P(K >= s) falls with s: step up from below.
+  std::int64_t s = std::max<std::int64_t>(1, static_cast<std::int64_t>(nn * p - spread));
+  while (s <= n && BinomialAtLeast(s, n, p) > tail) ++s;
+  return {r, s};
+}
+
+// The Maritz-Jarrett standard error of the k-th of n order statistics,
+// `values` holding the order statistics of ranks first, first + 1, ...
+// NaN when weight falls on values beyond the histogram's range.
+double MaritzJarrett(const std::vector<double>& values, std::int64_t first, std::int64_t n,
+                     std::int64_t k) {
+  const double a = static_cast<double>(k);
+  const double b = static_cast<double>(n - k + 1);
+  const double centre = values[static_cast<std::size_t>(k - first)];
+  double previous = RegularizedIncompleteBeta(static_cast<double>(first - 1) / n, a, b);
+  double mean = 0.0;
+  double squares = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::int64_t rank = first + static_cast<std::int64_t>(i);
+    const double cdf = RegularizedIncompleteBeta(static_cast<double>(rank) / n, a, b);
+    const double w = cdf - previous;
+    previous = cdf;
+    if (w <= 0.0) continue;
+    if (!std::isfinite(values[i])) return std::numeric_limits<double>::quiet_NaN();
+    const double x = values[i] - centre;  // centred: no cancellation
+    mean += w * x;
+    squares += w * x * x;
+  }
+  return std::sqrt(std::max(0.0, squares - mean * mean));
+}
+
+}  // namespace
 
 Estimate QuantileOfIid(const MetricStatistics& s, double p, double confidence) {
   const std::int64_t n = s.count();
   if (n < kMinSamplesForUncertainty) return TooFew(n > 0 ? s.Quantile(p) : 0.0);
   const double nn = static_cast<double>(n);
-  const double z = NormalQuantile(0.5 * (1.0 + confidence));
-  const double spread = z * std::sqrt(p * (1.0 - p) / nn);
+  const double h = std::clamp(p * (nn + 1.0 / 3.0) + 1.0 / 3.0, 1.0, nn);
+  const std::int64_t below = static_cast<std::int64_t>(std::floor(h));
+  const std::int64_t k = std::clamp<std::int64_t>(std::llround(h), 1, n);
+  const auto [r, top] = QuantileRanks(n, p, 0.5 * (1.0 - confidence));
+  // The order statistics the value, the interval and the Maritz-Jarrett
+  // weights (negligible beyond 10 sd of the rank) need, read in one pass.
+  const double rank_sd = std::sqrt(static_cast<double>(k) * static_cast<double>(n - k + 1) / nn);
+  const std::int64_t reach = static_cast<std::int64_t>(10.0 * rank_sd) + 3;
+  const std::int64_t first = std::max<std::int64_t>(1, std::min({r, below, k - reach}));
+  const std::int64_t last = std::min<std::int64_t>(n, std::max({top, below + 1, k + reach}));
+  const std::vector<double> x =
+      s.histogram().OrderStatistics(first, last, s.moments().Min(), s.moments().Max());
+  auto at = [&](std::int64_t rank) { return x[static_cast<std::size_t>(rank - first)]; };
   Estimate e;
-  e.value = s.Quantile(p);
-  // Ranks n p -/+ z sqrt(n p (1-p)), the upper one a rank further (the
-  // quantile is the ceil(n p)-th value, so the interval between the r-th and
-  // s-th values covers with probability P(r <= ceil(np) < s)).
-  const double p_lo = std::max(0.0, p - spread);
-  const double p_hi = std::min(1.0, p + spread + 1.0 / nn);
-  e.ci_lo = s.Quantile(p_lo);
-  e.ci_hi = s.Quantile(p_hi);
-  e.u = (*e.ci_hi - *e.ci_lo) / (2.0 * z);
-  if (p + spread + 1.0 / nn > 1.0) e.flag = "ci_hi_at_max";
+  const double x_below = at(below);
+  e.value = below < n ? x_below + (h - static_cast<double>(below)) * (at(below + 1) - x_below)
+                      : x_below;
+  if (!std::isfinite(e.value)) e.value = std::numeric_limits<double>::infinity();
+  // A bound among the values beyond the histogram's range is unknown.
+  if (r >= 1 && std::isfinite(at(r))) e.ci_lo = at(r);
+  if (top <= n && std::isfinite(at(top))) e.ci_hi = at(top);
+  if (r < 1 || top > n) {
+    e.flag = top > n ? "ci_hi_beyond_max" : "ci_lo_below_min";
+    return e;
+  }
+  const double u = MaritzJarrett(x, first, n, k);
+  if (!std::isfinite(u) || !e.ci_lo || !e.ci_hi) {
+    e.flag = "beyond_histogram_range";
+    return e;
+  }
+  e.u = u;
   return e;
 }
 

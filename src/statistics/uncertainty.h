@@ -50,16 +50,46 @@ struct Estimate {
 // uncertainty would be too large for it to mean anything).
 constexpr std::int64_t kMinSamplesForUncertainty = 20;
 
+// The regularized incomplete beta function I_x(a, b), a, b > 0, 0 <= x <= 1
+// (continued fraction, Numerical Recipes 6.4; relative error ~1e-14). For
+// integers, P(Binomial(n, p) >= k) = I_p(k, n - k + 1).
+double RegularizedIncompleteBeta(double x, double a, double b);
+
+// The Wilson score interval of a proportion k/n (fractions, inside [0, 1],
+// never empty at k = 0 or k = n), at two-sided normal quantile z.
+struct ProportionInterval {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+ProportionInterval WilsonInterval(std::int64_t k, std::int64_t n, double z);
+// The Clopper-Pearson (exact binomial) interval of k/n at `confidence`:
+// coverage at least `confidence` for every p, also at k = 0, 1, 2, where
+// Wilson's lower bound is too high. Quantiles of the beta distribution by
+// bisection on RegularizedIncompleteBeta (to 1e-14).
+ProportionInterval ClopperPearsonInterval(std::int64_t k, std::int64_t n, double confidence);
+
 // Mean of i.i.d. values: u = s / sqrt(n), Student t interval with n - 1 df.
 Estimate MeanOfIid(const ExactMoments& moments, double confidence);
-// Percentage k/n of i.i.d. trials: u = sqrt(p (1 - p) / n) (binomial), the
-// Wilson score interval (which stays inside [0, 100] and is not empty at
-// k = 0 or k = n).
+// Percentage k/n of i.i.d. trials: the Wilson score interval, and u its
+// width / (2 z): the binomial sqrt(p (1 - p) / n) when k is well inside
+// (0, n), and never 0 at k = 0 or k = n, where the plug-in binomial u is 0.
 Estimate PercentOfIid(std::int64_t k, std::int64_t n, double confidence);
-// The p-quantile of i.i.d. values, distribution-free: the interval runs
-// between the order statistics of ranks n p -/+ z sqrt(n p (1 - p)) (normal
-// approximation of the binomial rank distribution), read from the
-// histogram; u = interval width / (2 z).
+// The p-quantile of i.i.d. values, distribution-free, from the histogram:
+// - the value is the order statistic of rank h = p (n + 1/3) + 1/3,
+//   interpolated between neighbours (Hyndman & Fan type 8: median-unbiased
+//   for any continuous distribution; the ceil(n p)-th value is biased low
+//   by ~1 / sqrt(n p (1 - p)) of its sd, 0.3 sd for a p99 of 1000 values);
+// - the interval runs between the order statistics of ranks r < s, the
+//   tightest equal-tailed pair with P(K < r) <= a/2 and P(K >= s) <= a/2
+//   for K ~ Binomial(n, p), a = 1 - confidence (exact binomial ranks:
+//   coverage >= confidence whatever the distribution);
+// - u is the Maritz-Jarrett standard error of the order statistic:
+//   sqrt(sum W_i X_(i)^2 - (sum W_i X_(i))^2) with W_i the Beta(k, n-k+1)
+//   mass of ((i-1)/n, i/n], k the rank nearest h.
+// Order statistics are read from the histogram, exact to one bin (see
+// Histogram::Quantile). When s > n (r < 1) the interval has no upper (lower)
+// end within the sample: u is empty, the flag is "ci_hi_beyond_max"
+// ("ci_lo_below_min"), and the one bound that exists is kept.
 Estimate QuantileOfIid(const MetricStatistics& s, double p, double confidence);
 
 // Batch means: one estimate per batch of consecutive samples. The spread of

@@ -93,8 +93,34 @@ void WriteEstimate(CsvWriter& csv, const Estimate& e, double resolution,
     flags->push_back(column + "_u:" + e.flag);
   }
   if (!resolved) {
-    ExactValue(csv, e.value, resolution);
-    csv.Empty().Empty().Empty();
+    // No u; the bounds that exist (a one-sided quantile interval, the
+    // sample-unit bounds of a rare event) are kept, to their own two
+    // significant digits, never finer than `resolution`.
+    if (e.u || (!e.ci_lo && !e.ci_hi)) {
+      ExactValue(csv, e.value, resolution);
+      csv.Empty().Empty().Empty();
+      return;
+    }
+    const double span = e.ci_lo && e.ci_hi ? *e.ci_hi - *e.ci_lo
+                                           : std::abs(e.value - e.ci_lo.value_or(*e.ci_hi));
+    int decimals = span > 0.0 ? TwoSignificantDecimals(span) : 12;
+    if (resolution > 0) decimals = std::min(decimals, ResolutionDecimals(resolution));
+    auto cell = [&](double x) {
+      if (settings.full_precision) {
+        ExactValue(csv, x, resolution);
+      } else {
+        csv.Text(FormatFixed(x, decimals));
+      }
+    };
+    cell(e.value);
+    csv.Empty();
+    for (const std::optional<double>& bound : {e.ci_lo, e.ci_hi}) {
+      if (bound) {
+        cell(*bound);
+      } else {
+        csv.Empty();
+      }
+    }
     return;
   }
   if (settings.full_precision || *e.u <= 0.0) {
@@ -172,7 +198,7 @@ void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out,
   CsvWriter csv(out);
   std::vector<std::string> header = {"metric", "stage", "unit", "n"};
   AddEstimateColumns(&header, "mean");
-  header.push_back("std");
+  AddEstimateColumns(&header, "std");
   for (const QuantileColumn& q : kSummaryQuantiles) AddEstimateColumns(&header, q.name);
   for (const char* c : {"max", "spec_limit"}) header.push_back(c);
   AddEstimateColumns(&header, "conformance_pct");
@@ -188,11 +214,12 @@ void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out,
       csv.Text(MetricName(metric)).Text(StageName(stage)).Text(MetricUnit(metric));
       csv.Integer(stat.count());
       if (stat.count() == 0) {
-        for (std::size_t i = 0; i < 4 * (kSummaryQuantiles.size() + 1) + 2; ++i) csv.Empty();
+        for (std::size_t i = 0; i < 4 * (kSummaryQuantiles.size() + 2) + 1; ++i) csv.Empty();
       } else {
         WriteEstimate(csv, PanelMean(statistics, stage, metric, confidence), 0.0, settings, "mean",
                       &flags);
-        csv.Number(stat.moments().StandardDeviation());
+        WriteEstimate(csv, PanelStd(statistics, stage, metric, confidence), 0.0, settings, "std",
+                      &flags);
         for (std::size_t q = 0; q < kSummaryQuantiles.size(); ++q) {
           const Estimate e = PanelQuantile(statistics, stage, metric, q, confidence);
           WriteEstimate(csv, e, QuantileResolution(stat, e.value) / 100.0, settings,
@@ -215,7 +242,7 @@ void WriteSummaryCsv(const RunStatistics& statistics, std::ostream& out,
   const HoleCounts counts = statistics.PanelCounts();
   std::vector<std::string> flags;
   csv.Text("holes").Text(StageName(Stage::kCompensated)).Empty().Integer(counts.attempts);
-  for (std::size_t i = 0; i < 4 * (kSummaryQuantiles.size() + 1) + 2 + 1; ++i) csv.Empty();
+  for (std::size_t i = 0; i < 4 * (kSummaryQuantiles.size() + 2) + 1 + 1; ++i) csv.Empty();
   if (counts.attempts > 0) {
     WriteEstimate(csv, HolesConformancePct(statistics, confidence), 0.0, settings,
                   "conformance_pct", &flags);

@@ -68,10 +68,15 @@ SampleResult DrawSample(std::uint64_t seed, std::int64_t index, const Model& mod
   sample.holes.resize(kHoles);
   const double shared = model.sigma_shared * stream.Normal();
   for (HoleOutcome& hole : sample.holes) {
-    const double r = std::abs(shared + model.sigma_hole * stream.Normal());
+    // Signed along Tag X; along Tag Y the same error at half the size, so
+    // that its excursions beyond the limit (4 sd) are rare.
+    const double x = shared + model.sigma_hole * stream.Normal();
+    const double r = std::abs(x);
     for (HoleResidual* residual : {&hole.open_loop, &hole.apparent, &hole.compensated}) {
       residual->position_3d_mm = r;
       residual->position_inplane_mm = r;
+      residual->position_x_mm = x;
+      residual->position_y_mm = 0.5 * x;
     }
   }
   return sample;
@@ -137,6 +142,97 @@ TEST(UncertaintyCoverage, IntervalsCoverTheLongRunValue) {
     EXPECT_NEAR(coverage, 0.95, kCoverageTolerance) << names[f];
     std::printf("coverage of %s: %.4f\n", names[f], coverage);
   }
+}
+
+// Coverage and u/sd of a set of figures over kSeeds runs (see
+// tests/statistics/quantile_coverage_test.cc for the tolerances).
+struct Tally {
+  const char* name;
+  double truth;
+  int covered = 0;
+  int with_u = 0;
+  double sum = 0.0;
+  double squares = 0.0;
+  double sum_u = 0.0;
+  void Add(const Estimate& e) {
+    covered += Covers(e, truth);
+    with_u += e.u.has_value();
+    sum += e.value;
+    squares += e.value * e.value;
+    if (e.u) sum_u += *e.u;
+  }
+  void Check(int seeds) const {
+    const double coverage = static_cast<double>(covered) / seeds;
+    const double sd = std::sqrt((squares - sum * sum / seeds) / (seeds - 1));
+    const double u_over_sd = sum_u / with_u / sd;
+    std::printf("%s: coverage %.4f, u/sd %.3f\n", name, coverage, u_over_sd);
+    EXPECT_EQ(with_u, seeds) << name;
+    EXPECT_NEAR(coverage, 0.95, kCoverageTolerance) << name;
+    EXPECT_GE(u_over_sd, 0.8) << name;
+    EXPECT_LE(u_over_sd, 1.25) << name;
+  }
+};
+
+TEST(UncertaintyCoverage, CapabilityIntervalsCoverTheLongRunValue) {
+  // Tag X: mean 0, sd sigma, limits -/+ 2 sigma: Ppk 2/3 and
+  // 2 (1 - Phi(2)) = 45 500 ppm out of spec (29 events per hole in 640
+  // samples). Tag Y at sd sigma / 2: Ppk 4/3.
+  constexpr double kPpmX = 1e6 * 2.0 * 0.022750131948179195;
+  Tally tallies[] = {{"panel std x", kSigma},    {"panel ppk x", 2.0 / 3.0},
+                     {"panel ppk y", 4.0 / 3.0}, {"panel ppm x", kPpmX},
+                     {"hole std x", kSigma},     {"hole ppk x", 2.0 / 3.0},
+                     {"hole ppk y", 4.0 / 3.0},  {"hole ppm x", kPpmX}};
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const RunStatistics s = RunSeed(static_cast<std::uint64_t>(seed), kSamples);
+    int t = 0;
+    for (const int hole : {kPanelScope, 0}) {
+      tallies[t++].Add(Capability(s, CapabilityFigure::kStd, hole, 0, 0.95));
+      tallies[t++].Add(Capability(s, CapabilityFigure::kPpk, hole, 0, 0.95));
+      tallies[t++].Add(Capability(s, CapabilityFigure::kPpk, hole, 1, 0.95));
+      tallies[t++].Add(Capability(s, CapabilityFigure::kPpmOutOfSpec, hole, 0, 0.95));
+    }
+  }
+  for (const Tally& t : tallies) t.Check(kSeeds);
+}
+
+TEST(UncertaintyCoverage, RarePanelEventsGetSampleBoundsNeverZeroWidth) {
+  // Tag Y beyond 4 sd: 63 ppm, 0.4 events expected in 6400 hole-samples, too
+  // few for batch means: no u, and the sample-unit bounds, which hold
+  // however the holes of a sample correlate, cover at least 95 %.
+  const double truth = 1e6 * 2.0 * 0.5 * std::erfc(4.0 / std::sqrt(2.0));
+  int covered = 0;
+  int zero_events = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const RunStatistics s = RunSeed(static_cast<std::uint64_t>(seed), kSamples);
+    const Estimate e = Capability(s, CapabilityFigure::kPpmOutOfSpec, kPanelScope, 1, 0.95);
+    ASSERT_FALSE(e.u);
+    ASSERT_EQ(e.flag, "fewer_than_5_events_per_batch");
+    ASSERT_TRUE(e.ci_lo && e.ci_hi);
+    ASSERT_GT(*e.ci_hi, *e.ci_lo);
+    zero_events += e.value == 0.0;
+    covered += Covers(e, truth);
+    // A hole's own ppm: Wilson over its 640 samples, u never 0.
+    const Estimate hole = Capability(s, CapabilityFigure::kPpmOutOfSpec, 0, 1, 0.95);
+    ASSERT_TRUE(hole.u);
+    ASSERT_GT(*hole.u, 0.0);
+  }
+  EXPECT_GT(zero_events, kSeeds / 2);
+  EXPECT_GE(static_cast<double>(covered) / kSeeds, 0.95);
+}
+
+TEST(UncertaintyCoverage, LongPanelTailQuantiles) {
+  // 200 samples a batch (2000 values: 20 beyond the p99, 5.4 beyond the
+  // p9973, enough for batch means). 200 seeds: the binomial sd of the
+  // coverage is 1.5 %, the tolerance 3 % two of them.
+  constexpr int kLongSeeds = 200;
+  Tally tallies[] = {{"panel p99", kSigma * NormalQuantile(0.995)},
+                     {"panel p9973", kSigma * NormalQuantile(0.5 * (1.0 + 0.9973))}};
+  for (int seed = 1; seed <= kLongSeeds; ++seed) {
+    const RunStatistics s = RunSeed(static_cast<std::uint64_t>(seed), 6400);
+    tallies[0].Add(PanelQuantile(s, Stage::kCompensated, Metric::kPositionInplane, 2, 0.95));
+    tallies[1].Add(PanelQuantile(s, Stage::kCompensated, Metric::kPositionInplane, 3, 0.95));
+  }
+  for (const Tally& t : tallies) t.Check(kLongSeeds);
 }
 
 TEST(UncertaintyCoverage, PanelConformanceUncertaintyExceedsTheNaiveBinomial) {

@@ -56,32 +56,123 @@ TEST(Uncertainty, MeanOfIidIsSdOverRootN) {
   EXPECT_FALSE(MeanOfIid(few, 0.95).flag.empty());
 }
 
-TEST(Uncertainty, PercentOfIidIsBinomialWithWilsonInterval) {
+TEST(Uncertainty, PercentOfIidIsWilsonWithItsWidthAsU) {
   const Estimate e = PercentOfIid(90, 100, 0.95);
   EXPECT_DOUBLE_EQ(e.value, 90.0);
-  EXPECT_NEAR(*e.u, 100 * std::sqrt(0.9 * 0.1 / 100), 1e-12);
   // Wilson 95 % interval of 90/100, by hand: centre (0.9 + z^2 / 200) /
   // (1 + z^2 / 100) = 0.885199, half-width 0.059567: [82.563, 94.477].
   EXPECT_NEAR(*e.ci_lo, 82.563, 1e-3);
   EXPECT_NEAR(*e.ci_hi, 94.477, 1e-3);
-  // All conform: u = 0, but the interval still says how sure we are.
+  EXPECT_NEAR(*e.u, (*e.ci_hi - *e.ci_lo) / (2 * 1.959963984540054), 1e-12);
+  // Within 5 % of the binomial sqrt(p (1 - p) / n) = 3 % points here.
+  EXPECT_NEAR(*e.u, 100 * std::sqrt(0.9 * 0.1 / 100), 0.05 * 3.0);
+  // All conform: the plug-in u would be 0; the interval still says how sure
+  // we are, and so does u.
   const Estimate all = PercentOfIid(50, 50, 0.95);
-  EXPECT_DOUBLE_EQ(*all.u, 0.0);
   EXPECT_DOUBLE_EQ(*all.ci_hi, 100.0);
   EXPECT_NEAR(*all.ci_lo, 100.0 * 50 / (50 + 1.959963984540054 * 1.959963984540054), 1e-9);
+  EXPECT_GT(*all.u, 0.0);
+  // No event in 1000 samples: [0, z^2 / (n + z^2)], never [0, 0].
+  const Estimate none = PercentOfIid(0, 1000, 0.95);
+  EXPECT_DOUBLE_EQ(*none.ci_lo, 0.0);
+  EXPECT_NEAR(*none.ci_hi, 100.0 * 3.841458820694124 / 1003.841458820694124, 1e-12);
+  EXPECT_NEAR(*none.u, *none.ci_hi / (2 * 1.959963984540054), 1e-12);
 }
 
-TEST(Uncertainty, QuantileOfIidBracketsByOrderStatistics) {
-  // Values 0.5, 1.5, ..., 999.5 mm: the p-quantile is ~1000 p and the
-  // interval spans ranks n p -/+ z sqrt(n p (1 - p)).
+TEST(Uncertainty, IncompleteBetaMatchesClosedFormsAndBinomialSums) {
+  for (double x : {0.0, 0.01, 0.3, 0.5, 0.97, 1.0}) {
+    EXPECT_NEAR(RegularizedIncompleteBeta(x, 1.0, 1.0), x, 1e-15);
+    EXPECT_NEAR(RegularizedIncompleteBeta(x, 3.0, 1.0), x * x * x, 1e-14);
+    EXPECT_NEAR(RegularizedIncompleteBeta(x, 1.0, 4.0), 1.0 - std::pow(1.0 - x, 4), 1e-14);
+  }
+  // P(Binomial(n, p) >= k) = I_p(k, n - k + 1), against the sum of terms.
+  for (int n : {30, 1000}) {
+    for (double p : {0.05, 0.5, 0.99}) {
+      for (int k = 1; k <= n; k += n / 10) {
+        double tail = 0.0;
+        for (int i = k; i <= n; ++i) {
+          tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
+                           i * std::log(p) + (n - i) * std::log1p(-p));
+        }
+        EXPECT_NEAR(RegularizedIncompleteBeta(p, k, n - k + 1.0), tail, 1e-12 + 1e-10 * tail)
+            << n << " " << p << " " << k;
+      }
+    }
+  }
+}
+
+TEST(Uncertainty, ClopperPearsonMatchesClosedFormsAndTailSums) {
+  // k = 0: hi = 1 - (a/2)^(1/n); k = n: lo = (a/2)^(1/n).
+  const ProportionInterval none = ClopperPearsonInterval(0, 640, 0.95);
+  EXPECT_DOUBLE_EQ(none.lo, 0.0);
+  EXPECT_NEAR(none.hi, 1.0 - std::pow(0.025, 1.0 / 640), 1e-12);
+  const ProportionInterval all = ClopperPearsonInterval(50, 50, 0.95);
+  EXPECT_NEAR(all.lo, std::pow(0.025, 1.0 / 50), 1e-12);
+  EXPECT_DOUBLE_EQ(all.hi, 1.0);
+  // 2 of 640: P(K >= 2 | lo) = 2.5 % and P(K <= 2 | hi) = 2.5 %, by sums.
+  const ProportionInterval two = ClopperPearsonInterval(2, 640, 0.95);
+  auto at_most = [](int k, int n, double p) {
+    double sum = 0.0;
+    for (int i = 0; i <= k; ++i) {
+      sum += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
+                      i * std::log(p) + (n - i) * std::log1p(-p));
+    }
+    return sum;
+  };
+  EXPECT_NEAR(1.0 - at_most(1, 640, two.lo), 0.025, 1e-10);
+  EXPECT_NEAR(at_most(2, 640, two.hi), 0.025, 1e-10);
+  // Wilson's lower bound there is far higher (it undercovers at small k).
+  EXPECT_GT(WilsonInterval(2, 640, 1.959963984540054).lo, 2.0 * two.lo);
+}
+
+// Values 0.5, 1.5, ..., 999.5: the i-th order statistic is i - 0.5, so
+// ranks read straight off the values.
+MetricStatistics Ramp(int n) {
   MetricStatistics s(HistogramLayout{1.0, 1000.0, 16}, std::nullopt);
-  for (int i = 0; i < 1000; ++i) s.Add(i + 0.5);
+  for (int i = 0; i < n; ++i) s.Add(i + 0.5);
+  return s;
+}
+
+// P(Binomial(n, p) < k), by summing terms.
+double BinomialBelow(int k, int n, double p) {
+  double sum = 0.0;
+  for (int i = 0; i < k; ++i) {
+    sum += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
+                    i * std::log(p) + (n - i) * std::log1p(-p));
+  }
+  return sum;
+}
+
+TEST(Uncertainty, QuantileOfIidTakesExactBinomialRanks) {
+  const MetricStatistics s = Ramp(1000);
   const Estimate e = QuantileOfIid(s, 0.9, 0.95);
-  const double spread = 1.959963984540054 * std::sqrt(1000 * 0.9 * 0.1);  // 18.6 ranks
-  EXPECT_NEAR(e.value, 900.0, 1.0);
-  EXPECT_NEAR(*e.ci_lo, 900.0 - spread, 1.0);
-  EXPECT_NEAR(*e.ci_hi, 900.0 + spread + 1.0, 1.0);
-  EXPECT_NEAR(*e.u, (*e.ci_hi - *e.ci_lo) / (2 * 1.959963984540054), 1e-12);
+  // Type 8 rank h = 0.9 (1000 + 1/3) + 1/3 = 900.633: value h - 0.5.
+  EXPECT_NEAR(e.value, 0.9 * (1000 + 1.0 / 3) + 1.0 / 3 - 0.5, 1e-9);
+  const int r = static_cast<int>(std::lround(*e.ci_lo + 0.5));
+  const int top = static_cast<int>(std::lround(*e.ci_hi + 0.5));
+  // r: the largest rank with P(K < r) <= 2.5 %; top the smallest with
+  // P(K >= top) <= 2.5 %.
+  EXPECT_LE(BinomialBelow(r, 1000, 0.9), 0.025);
+  EXPECT_GT(BinomialBelow(r + 1, 1000, 0.9), 0.025);
+  EXPECT_LE(1.0 - BinomialBelow(top, 1000, 0.9), 0.025);
+  EXPECT_GT(1.0 - BinomialBelow(top - 1, 1000, 0.9), 0.025);
+  // Maritz-Jarrett on evenly spaced values: the sd of the rank of a
+  // Beta(k, n - k + 1) draw, sqrt(k (n - k + 1) / ((n + 1)^2 (n + 2))) n.
+  const double k = 901;
+  EXPECT_NEAR(*e.u, 1000 * std::sqrt(k * (1001 - k) / (1001.0 * 1001.0 * 1002.0)), 0.02);
+}
+
+TEST(Uncertainty, QuantileOfIidBeyondTheSampleHasNoU) {
+  // p9973 of 1000 values: 2.7 values expected beyond it, and with
+  // probability e^-2.7 = 6.7 % > 2.5 % none: no order statistic bounds the
+  // interval from above. The lower bound stays, u is empty and flagged
+  // (a flag means an empty u).
+  const Estimate e = QuantileOfIid(Ramp(1000), 0.9973, 0.95);
+  EXPECT_FALSE(e.u);
+  EXPECT_EQ(e.flag, "ci_hi_beyond_max");
+  ASSERT_TRUE(e.ci_lo);
+  EXPECT_FALSE(e.ci_hi);
+  EXPECT_LT(*e.ci_lo, e.value);
 }
 
 TEST(Uncertainty, BatchMeansIsSdOfBatchesOverRootB) {
