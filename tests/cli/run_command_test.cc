@@ -45,8 +45,7 @@ TEST_F(RunCommandTest, WritesEveryReportWithHeadersAndUnits) {
   for (const char* figure :
        {"mean", "std", "p50", "p95", "p99", "p9973", "max", "spec_limit", "conformance_pct"}) {
     expected.push_back(figure);
-    if (std::string(figure) == "std" || std::string(figure) == "max" ||
-        std::string(figure) == "spec_limit") {
+    if (std::string(figure) == "max" || std::string(figure) == "spec_limit") {
       continue;
     }
     for (const char* suffix : {"_u", "_ci_lo", "_ci_hi"})
