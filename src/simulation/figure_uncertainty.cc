@@ -121,9 +121,24 @@ Estimate PanelPpm(const AxisCapability& c, const BatchMeans& batches, double con
   e.flag = "fewer_than_" + std::to_string(static_cast<int>(kMinTailValuesPerBatch)) +
            "_events_per_batch";
   if (c.samples < kMinSamplesForUncertainty) return e;
-  const ProportionInterval w = ClopperPearsonInterval(c.samples_beyond, c.samples, confidence);
-  const double per_sample = n / static_cast<double>(c.samples);
-  e.ci_lo = std::min(value, 1e6 * w.lo / per_sample);
+  // Korn-Graubard: Clopper-Pearson at the effective sample size n / deff,
+  // the design effect deff from the spread of the per-sample counts (the
+  // sample is the unit), within [1, hole-samples per sample]; with no event
+  // its worst case: one trial per sample.
+  const double samples = static_cast<double>(c.samples);
+  const double p = static_cast<double>(events) / n;
+  double effective = samples;
+  if (events > 0 && p < 1.0) {
+    const double sum = static_cast<double>(events);
+    const double count_variance =
+        (static_cast<double>(c.beyond_squares) - sum * sum / samples) / (samples - 1.0);
+    const double per_sample = n / samples;
+    const double variance = count_variance / (samples * per_sample * per_sample);
+    const double deff = variance * n / (p * (1.0 - p));
+    effective = n / std::clamp(deff, 1.0, per_sample);
+  }
+  const ProportionInterval w = ClopperPearsonInterval(p * effective, effective, confidence);
+  e.ci_lo = std::min(value, 1e6 * w.lo);
   e.ci_hi = std::max(value, 1e6 * w.hi);
   return e;
 }

@@ -45,13 +45,12 @@ Estimate HoleConformancePct(const RunStatistics& s, int hole, double confidence)
 // - ppm out of spec: one hole, the Wilson interval over its samples (one
 //   trial each), u = width / (2 z), so never 0 at 0 events. The panel:
 //   batch means when the events average at least kMinTailValuesPerBatch
-//   per batch; else no u (flag "fewer_than_5_events_per_batch") and
-//   distribution-free bounds with the sample as the unit: of the
-//   Clopper-Pearson interval [q_lo, q_hi] of the samples with an event,
-//   1e6 [q_lo / m, q_hi], m the hole-samples per sample (the ppm per
-//   hole-sample lies between P(event in a sample) / m and P(event in a
-//   sample), however the holes of a sample correlate). Zero events give
-//   [0, 1e6 q_hi], never a zero-width interval.
+//   per batch; else no u (flag "fewer_than_5_events_per_batch") and the
+//   Korn-Graubard interval with the sample as the unit: Clopper-Pearson
+//   at the effective sample size n / deff, deff from the spread of the
+//   per-sample counts, within [1, m] (m hole-samples per sample). Zero
+//   events take the worst case deff = m (one trial per sample):
+//   [0, 1e6 (1 - (a/2)^(1/S))] for S samples, never a zero-width interval.
 constexpr int kPanelScope = -1;
 enum class CapabilityFigure { kMean, kStd, kPpk, kPpmOutOfSpec };
 Estimate Capability(const RunStatistics& s, CapabilityFigure figure, int hole, int axis,

@@ -158,7 +158,7 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
   }
   if (sample.holes.size() != holes_.size()) throw std::logic_error("hole count mismatch");
   bool drilled_any = false;
-  std::array<bool, kCapabilityAxes> beyond_any{};
+  std::array<std::int64_t, kCapabilityAxes> beyond{};
   for (std::size_t i = 0; i < sample.holes.size(); ++i) {
     const HoleOutcome& hole = sample.holes[i];
     HoleCounts& counts = counts_[i];
@@ -187,11 +187,12 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
       const double lower = spec_.LowerLimit(axis);
       const double upper = spec_.UpperLimit(axis);
       AxisCapability& own = hole_capability_[i][a];
-      const bool beyond = own.Add(x, lower, upper);
+      const bool out = own.Add(x, lower, upper);
       ++own.samples;
-      own.samples_beyond += beyond;
+      own.samples_beyond += out;
+      own.beyond_squares += out;
       panel_capability_[a].Add(x, lower, upper);
-      beyond_any[a] = beyond_any[a] || beyond;
+      beyond[a] += out;
     }
     const HoleResidual* stages[kStageCount] = {&hole.open_loop, &hole.apparent, &hole.compensated};
     for (int m = 0; m < kMetricCount; ++m) {
@@ -202,7 +203,8 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
   }
   for (std::size_t a = 0; a < kCapabilityAxes; ++a) {
     panel_capability_[a].samples += drilled_any;
-    panel_capability_[a].samples_beyond += beyond_any[a];
+    panel_capability_[a].samples_beyond += beyond[a] > 0;
+    panel_capability_[a].beyond_squares += beyond[a] * beyond[a];
   }
 }
 

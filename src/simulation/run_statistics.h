@@ -63,15 +63,17 @@ constexpr int kCapabilityAxes = 3;  // Tag X, Tag Y, normal (countersink depth)
 const char* CapabilityAxisName(int axis);
 double CapabilityValue(const HoleResidual& r, int axis);
 // `samples`, `samples_beyond`: the samples that drilled a hole of the set
-// and those with at least one of them beyond a limit (the panel's unit of
-// independence, for the rare-event bounds; for one hole they equal n and
-// below + above).
+// and those with at least one of them beyond a limit; `beyond_squares` the
+// sum of the squared count beyond per sample (the panel's unit of
+// independence, for the rare-event interval; for one hole they are n,
+// below + above and below + above).
 struct AxisCapability {
   ExactMoments moments;
   std::int64_t below = 0;
   std::int64_t above = 0;
   std::int64_t samples = 0;
   std::int64_t samples_beyond = 0;
+  std::int64_t beyond_squares = 0;  // sum over samples of (holes beyond)^2
   // Returns whether x is beyond a limit.
   bool Add(double x, double lower, double upper) {
     moments.Add(x);
@@ -85,6 +87,7 @@ struct AxisCapability {
     above += o.above;
     samples += o.samples;
     samples_beyond += o.samples_beyond;
+    beyond_squares += o.beyond_squares;
   }
 };
 // Ppk = min(upper - mean, mean - lower) / (3 sd); NaN without spread (fewer
