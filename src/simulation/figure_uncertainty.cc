@@ -137,7 +137,7 @@ Estimate PanelPpm(const AxisCapability& c, const BatchMeans& batches, double con
     const double deff = variance * n / (p * (1.0 - p));
     effective = n / std::clamp(deff, 1.0, per_sample);
   }
-  const ProportionInterval w = ClopperPearsonInterval(p * effective, effective, confidence);
+  const ProportionInterval w = ClopperPearsonAtEffectiveSize(p * effective, effective, confidence);
   e.ci_lo = std::min(value, 1e6 * w.lo);
   e.ci_hi = std::max(value, 1e6 * w.hi);
   return e;

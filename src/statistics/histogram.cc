@@ -73,22 +73,8 @@ double Histogram::Quantile(double p, double min, double max) const {
   if (count_ == 0) return 0.0;
   // The k-th smallest value, k = ceil(p n) clamped to [1, n].
   const double target = std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(count_));
-  const std::uint64_t k = static_cast<std::uint64_t>(std::max(1.0, target));
-  std::uint64_t below = 0;
-  for (std::size_t i = 0; i < counts_.size(); ++i) {
-    const std::uint64_t c = counts_[i];
-    if (c == 0 || below + c < k) {
-      below += c;
-      continue;
-    }
-    // The bin's c values taken as evenly spread at the centres of c equal
-    // sub-intervals: the j-th sits at lo + (j - 0.5) (hi - lo) / c.
-    const double lo = LowerEdge(i);
-    const double hi = LowerEdge(i + 1);
-    const double j = static_cast<double>(k - below);
-    return std::clamp(lo + (hi - lo) * (j - 0.5) / static_cast<double>(c), min, max);
-  }
-  return std::numeric_limits<double>::infinity();  // among the overflow values
+  const std::int64_t k = std::clamp<std::int64_t>(static_cast<std::int64_t>(target), 1, count_);
+  return OrderStatistics(k, k, min, max)[0];
 }
 
 std::vector<double> Histogram::OrderStatistics(std::int64_t first, std::int64_t last,
@@ -106,6 +92,8 @@ std::vector<double> Histogram::OrderStatistics(std::int64_t first, std::int64_t 
       below += c;
       continue;
     }
+    // The bin's c values taken as evenly spread at the centres of c equal
+    // sub-intervals: the j-th sits at lo + (j - 0.5) (hi - lo) / c.
     const double lo = LowerEdge(i);
     const double hi = LowerEdge(i + 1);
     for (; k <= last && k <= below + c; ++k) {

@@ -153,14 +153,14 @@ double InverseIncompleteBeta(double target, double a, double b) {
 
 }  // namespace
 
-ProportionInterval ClopperPearsonInterval(double k, double n, double confidence) {
+ProportionInterval ClopperPearsonAtEffectiveSize(double k, double n, double confidence) {
   const double tail = 0.5 * (1.0 - confidence);
   return {k <= 0.0 ? 0.0 : InverseIncompleteBeta(tail, k, n - k + 1.0),
           k >= n ? 1.0 : InverseIncompleteBeta(1.0 - tail, k + 1.0, n - k)};
 }
 
 ProportionInterval ClopperPearsonInterval(std::int64_t k, std::int64_t n, double confidence) {
-  return ClopperPearsonInterval(static_cast<double>(k), static_cast<double>(n), confidence);
+  return ClopperPearsonAtEffectiveSize(static_cast<double>(k), static_cast<double>(n), confidence);
 }
 
 Estimate PercentOfIid(std::int64_t k, std::int64_t n, double confidence) {

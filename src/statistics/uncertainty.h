@@ -69,7 +69,7 @@ ProportionInterval WilsonInterval(std::int64_t k, std::int64_t n, double z);
 ProportionInterval ClopperPearsonInterval(std::int64_t k, std::int64_t n, double confidence);
 // The same for real k, n (0 <= k <= n): the Korn-Graubard interval of a
 // clustered proportion takes it at the effective sample size.
-ProportionInterval ClopperPearsonInterval(double k, double n, double confidence);
+ProportionInterval ClopperPearsonAtEffectiveSize(double k, double n, double confidence);
 
 // Mean of i.i.d. values: u = s / sqrt(n), Student t interval with n - 1 df.
 Estimate MeanOfIid(const ExactMoments& moments, double confidence);
