@@ -21,17 +21,18 @@ function(posebudget_test stage)
     POSEBUDGET_BINARY="$<TARGET_FILE:posebudget>")
   add_dependencies(${stage}_tests posebudget)
   # Statistical-coverage suites (*Coverage*) check intervals over hundreds
-  # of seeded runs: label "coverage", and "long" for their Long* tests (over
-  # ~20 s in Release). The sanitizer pass leaves them out: they exercise no
+  # of seeded runs: label "coverage", or "long" for their Long* tests (over
+  # ~20 s in Release). One label each: gtest_discover_tests flattens a list
+  # of labels into further property names. The sanitizer pass leaves them out: they exercise no
   # code the other suites do not, only many more draws.
   gtest_discover_tests(${stage}_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "-*Coverage*.*"
                        PROPERTIES LABELS ${stage} TIMEOUT 300)
   if(NOT POSEBUDGET_SANITIZE)
     gtest_discover_tests(${stage}_tests DISCOVERY_MODE PRE_TEST
                          TEST_FILTER "*Coverage*.*-*Coverage*.Long*"
-                         PROPERTIES LABELS "${stage};coverage" TIMEOUT 300)
+                         PROPERTIES LABELS coverage TIMEOUT 300)
     gtest_discover_tests(${stage}_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "*Coverage*.Long*"
-                         PROPERTIES LABELS "${stage};coverage;long" TIMEOUT 600)
+                         PROPERTIES LABELS long TIMEOUT 600)
   endif()
 endfunction()
 
