@@ -21,6 +21,18 @@ constexpr std::uint64_t kProcessBytes = 24ull << 20;
 constexpr std::uint64_t kThreadBytes = 1ull << 20;
 constexpr std::uint64_t kDoubleBytes = sizeof(double);
 
+// Saturating arithmetic: absurd inputs (2^32 samples x 1000 holes) must
+// give a huge estimate, never a wrapped small one.
+std::uint64_t Times(std::uint64_t a, std::uint64_t b) {
+  if (a != 0 && b > UINT64_MAX / a) return UINT64_MAX;
+  return a * b;
+}
+std::uint64_t Plus(std::uint64_t a, std::uint64_t b) {
+  return b > UINT64_MAX - a ? UINT64_MAX : a + b;
+}
+
+std::string Count(std::uint64_t n) { return std::to_string(n); }
+
 }  // namespace
 
 MemoryPart ValuesMemory(std::uint64_t arrays, std::uint64_t samples, std::uint64_t holes,
