@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "io/number_format.h"
+#include "optimisation/layout_search.h"
 #include "study/reports/reports.h"
 
 namespace posebudget {
@@ -292,25 +293,6 @@ void MeanInterval(const std::vector<double>& means, double* mean, double* se) {
   *se = n > 0 ? std::sqrt(variance / static_cast<double>(n)) : 0.0;
 }
 
-std::string NloptStatus(nlopt::result result) {
-  switch (result) {
-    case nlopt::SUCCESS:
-      return "converged";
-    case nlopt::STOPVAL_REACHED:
-      return "converged (stop value)";
-    case nlopt::FTOL_REACHED:
-      return "converged (cost tolerance)";
-    case nlopt::XTOL_REACHED:
-      return "converged (step tolerance)";
-    case nlopt::MAXEVAL_REACHED:
-      return "not converged: evaluation limit reached";
-    case nlopt::MAXTIME_REACHED:
-      return "not converged: time limit reached";
-    default:
-      return "failed (NLopt code " + std::to_string(static_cast<int>(result)) + ")";
-  }
-}
-
 class AllocationSearch {
  public:
   AllocationSearch(const Study& study, StudyProgress& progress)
@@ -485,7 +467,8 @@ class AllocationSearch {
     for (unsigned j = 0; j < n; ++j) x[j] = std::clamp(x[j], lo[j], hi[j]);
     double value = 0.0;
     try {
-      *status = NloptStatus(opt.optimize(x, value));
+      bool converged = false;
+      *status = NloptStatusText(opt.optimize(x, value), &converged);
     } catch (const nlopt::roundoff_limited&) {
       *status = "stopped by round-off; its best point is used";
     } catch (const nlopt::forced_stop&) {
