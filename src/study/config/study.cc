@@ -90,19 +90,26 @@ void CheckPlanAgainstEndEffector(const ConfigReader& cell_reader, const CellDesi
 }  // namespace
 
 StudyTree PlainStudyTree(const StudyTree& source, StudyType type) {
-  StudyTree tree = source;
-  const auto erase = [](ConfigNode* map, const std::string& key) {
-    auto& entries = map->entries;
-    const auto it =
-        std::find_if(entries.begin(), entries.end(), [&](const auto& e) { return e.first == key; });
-    if (it != entries.end()) entries.erase(it);
-  };
-  ConfigNode* header = tree.tree.Find("study");
-  if (type != StudyType::kMonteCarlo) {
-    erase(&tree.tree, StudyTypeName(type));
-    header->Set("type", ConfigNode::Scalar("monte_carlo"));
+  // The top level is copied entry by entry without the type's own section:
+  // a variant never reads it, and a study of 3000 scenarios read once per
+  // scenario would otherwise copy all 3000 each time.
+  const char* section = StudyTypeOf(type).section;
+  StudyTree tree;
+  tree.path = source.path;
+  tree.files = source.files;
+  tree.tree.kind = source.tree.kind;
+  tree.tree.mark = source.tree.mark;
+  tree.tree.key_mark = source.tree.key_mark;
+  for (const auto& entry : source.tree.entries) {
+    if (section && entry.first == section) continue;
+    tree.tree.entries.push_back(entry);
   }
-  erase(header, "precision");
+  ConfigNode* header = tree.tree.Find("study");
+  if (type != StudyType::kMonteCarlo) header->Set("type", ConfigNode::Scalar("monte_carlo"));
+  auto& entries = header->entries;
+  const auto it = std::find_if(entries.begin(), entries.end(),
+                               [](const auto& e) { return e.first == "precision"; });
+  if (it != entries.end()) entries.erase(it);
   return tree;
 }
 
@@ -425,8 +432,8 @@ void CheckSampleCapacity(const Study& study, const ConfigNode& tree) {
   const std::int64_t holes = static_cast<std::int64_t>(study.cell.workpiece.drill_holes.size());
   const auto check = [&](std::int64_t samples, const ConfigNode* node, const std::string& key) {
     const SourceMark mark = node ? node->mark : NodeAt(tree, {"study"})->mark;
-    const std::string counted = std::to_string(samples) + " samples x " +
-                                std::to_string(holes) + " holes exceeds ";
+    const std::string counted =
+        std::to_string(samples) + " samples x " + std::to_string(holes) + " holes exceeds ";
     if (samples * std::max<std::int64_t>(holes, 1) > std::int64_t{4294967295}) {
       throw ConfigError(mark, key,
                         counted + "the 2^32 - 1 values a histogram bin can count; split the run");
@@ -464,8 +471,8 @@ std::vector<std::pair<std::size_t, std::string>> UnreachableHoles(const Study& s
   std::vector<std::pair<std::size_t, std::string>> unreachable;
   const std::vector<DrillHole>& holes = study.cell.workpiece.drill_holes;
   for (std::size_t i = 0; i < holes.size(); ++i) {
-    const IkResult r = ik.SolveNominal(
-        b_T_w * study.cell.w_T_o * holes[i].o_T_h * reverse * t_T_f, study.cell.robot_home);
+    const IkResult r = ik.SolveNominal(b_T_w * study.cell.w_T_o * holes[i].o_T_h * reverse * t_T_f,
+                                       study.cell.robot_home);
     if (!r.ok()) unreachable.emplace_back(i, r.message);
   }
   return unreachable;
@@ -502,9 +509,9 @@ void CheckReachability(const Study& study, const InverseKinematics& ik, const Co
   const std::string key = "workpiece.drill_holes";
   if (2 * unreachable.size() <= holes.size()) {
     for (const auto& [i, message] : unreachable) {
-      warnings->push_back({mark_of(i), key + "[" + std::to_string(i) + "]",
-                           "drill hole " + holes[i].id +
-                               " is not reachable by the nominal cell: " + message});
+      warnings->push_back(
+          {mark_of(i), key + "[" + std::to_string(i) + "]",
+           "drill hole " + holes[i].id + " is not reachable by the nominal cell: " + message});
     }
     return;
   }
@@ -516,8 +523,7 @@ void CheckReachability(const Study& study, const InverseKinematics& ik, const Co
                       "no drill hole is reachable by the nominal cell (" + first + "); " + cause);
   }
   warnings->push_back({mark, key,
-                       std::to_string(unreachable.size()) + " of " +
-                           std::to_string(holes.size()) +
+                       std::to_string(unreachable.size()) + " of " + std::to_string(holes.size()) +
                            " drill holes are not reachable by the nominal cell (first " + first +
                            "); " + cause});
 }
