@@ -69,6 +69,12 @@ void CsvWriter::EndRow() {
 
 std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   std::vector<CsvRow> rows;
+  ParseCsvRows(text, file, [&rows](CsvRow& row) { rows.push_back(std::move(row)); });
+  return rows;
+}
+
+void ParseCsvRows(const std::string& text, const std::string& file,
+                  const std::function<void(CsvRow&)>& on_row) {
   CsvRow row;
   std::string field;
   int line = 1;
@@ -83,7 +89,7 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   };
   auto end_row = [&] {
     end_field();
-    if (row_has_content) rows.push_back(row);
+    if (row_has_content) on_row(row);
     row = CsvRow();
     row_has_content = false;
   };
@@ -124,17 +130,28 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
   }
   if (in_quotes) throw CsvError(file, row.line, "unterminated quoted field");
   end_row();
-  return rows;
 }
 
-std::vector<CsvRow> ReadCsvFile(const std::string& path) {
+namespace {
+
+std::string ReadCsvText(const std::string& path) {
   std::string content, problem;
   if (!ReadInputFile(path, &content, &problem))
     throw CsvError(path, 0, "cannot open file: " + problem);
   // Spreadsheets on Windows start UTF-8 files with a byte-order mark.
   static const std::string kUtf8Bom = "\xEF\xBB\xBF";
   if (content.compare(0, kUtf8Bom.size(), kUtf8Bom) == 0) content.erase(0, kUtf8Bom.size());
-  return ParseCsv(content, path);
+  return content;
+}
+
+}  // namespace
+
+std::vector<CsvRow> ReadCsvFile(const std::string& path) {
+  return ParseCsv(ReadCsvText(path), path);
+}
+
+void ForEachCsvFileRow(const std::string& path, const std::function<void(const CsvRow&)>& visit) {
+  ParseCsvRows(ReadCsvText(path), path, visit);
 }
 
 }  // namespace posebudget

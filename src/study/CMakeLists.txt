@@ -13,6 +13,7 @@ target_sources(posebudget_core PRIVATE
   reports/histogram_report.cc
   reports/reports.cc
   run/layout_runs.cc
+  run/memory_estimate.cc
   run/precision.cc
   run/study_analysis.cc
   run/variant_runs.cc

@@ -28,12 +28,12 @@ void ReadLayouts(const ConfigReader& r, Study* study) {
 void ReadSweep(const ConfigReader& r, Study* study) {
   ReadSweepSettings(r, study->source.tree, &study->sweep);
 }
-void CheckSweep(const Study& study) { CheckSweepValues(study.source, study.sweep); }
+void CheckSweep(Study* study) { CheckSweepValues(study->source, study->sweep); }
 void ReadLayoutOptimisationSection(const ConfigReader& r, Study* study) {
   ReadLayoutOptimisation(r, *study, &study->layout_optimisation);
 }
 void ReadScenarios(const ConfigReader& r, Study* study) {
-  ReadScenarioSettings(r, *study, &study->scenarios);
+  ReadScenarioSettings(r, &study->scenarios);
 }
 void ReadAllocation(const ConfigReader& r, Study* study) {
   ReadAllocationSettings(r, *study, &study->allocation);
@@ -42,22 +42,27 @@ void ReadAllocation(const ConfigReader& r, Study* study) {
 // New study types add one row here.
 // clang-format off
 const StudyTypeEntry kStudyTypes[] = {
+    // type, name, section, section reader, check, least samples, precision, its figures,
+    //   samples, memory, runner
     {StudyType::kMonteCarlo, "monte_carlo", nullptr, nullptr, nullptr, 1, true, {},
-     MonteCarloSamples, RunMonteCarloStudy},
+     MonteCarloSamples, nullptr, RunMonteCarloStudy},
     // The Sobol estimators take variances over the base samples: two at least.
     {StudyType::kBudget, "budget", "budget", ReadBudget, nullptr, 2, true,
-     {"total_index", "first_order_index"}, BudgetSamples, RunAnalysed<AnalyseBudgetStudy>},
+     {"total_index", "first_order_index"},
+     BudgetSamples, BudgetMemory, RunAnalysed<AnalyseBudgetStudy>},
     {StudyType::kLayouts, "layouts", "layouts", ReadLayouts, nullptr, 1, true,
-     {"p95_difference", "mean_difference"}, LayoutSamples, RunAnalysed<AnalyseLayoutStudy>},
+     {"p95_difference", "mean_difference"},
+     LayoutSamples, LayoutMemory, RunAnalysed<AnalyseLayoutStudy>},
     {StudyType::kSweep, "sweep", "sweep", ReadSweep, CheckSweep, 1, true, {"allocated_value"},
-     SweepSamples, RunAnalysed<AnalyseSweepStudy>},
+     SweepSamples, SweepMemory, RunAnalysed<AnalyseSweepStudy>},
     {StudyType::kLayoutOptimisation, "layout_optimisation", "layout_optimisation",
-     ReadLayoutOptimisationSection, nullptr, 1, false, {}, LayoutOptimisationSamples,
-     RunLayoutOptimisationStudy},
-    {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, nullptr, 1, false, {},
-     ScenarioSamples, RunScenarioStudy},
-    {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, nullptr, 1, false, {},
-     AllocationSamples, RunAllocationStudy},
+     ReadLayoutOptimisationSection, nullptr, 1, false, {},
+     LayoutOptimisationSamples, LayoutOptimisationMemory, RunLayoutOptimisationStudy},
+    {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, CheckScenarios, 1, false, {},
+     ScenarioSamples, ScenarioMemory, RunScenarioStudy},
+    {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, CheckAllocation, 1, false,
+     {},
+     AllocationSamples, AllocationMemory, RunAllocationStudy},
 };
 // clang-format on
 

@@ -30,6 +30,8 @@ class ConfigReader;
 struct Study;
 struct StudyRunOptions;
 struct StudyOutcome;
+struct MemoryPart;
+struct MemoryContext;
 
 struct StudyTypeEntry {
   StudyType type;
@@ -38,9 +40,11 @@ struct StudyTypeEntry {
   // Reads the type's section into `study` (everything before it is read).
   // Throws ConfigError naming the key.
   void (*read_settings)(const ConfigReader& section, Study* study);
-  // Checks the variants the type will run (sweep points: each read again as
-  // a plain study); LoadStudy runs it after ReadStudy. nullptr: none.
-  void (*check)(const Study& study);
+  // Checks the variants the type will run (sweep points, scenarios,
+  // allocation corners: each read again as a plain study) and adds their
+  // warnings; LoadStudy runs it after ReadStudy, so that ReadStudy never
+  // reaches itself. nullptr: none.
+  void (*check)(Study* study);
   std::int64_t min_samples;  // of study.samples
   // study.precision: whether the type runs to a precision, and the figures
   // it can follow besides the panel statistics (see study/precision.h).
@@ -48,6 +52,9 @@ struct StudyTypeEntry {
   std::vector<std::string> precision_statistics;
   // Samples the study simulates in all (for progress and limits).
   std::int64_t (*samples)(const Study& study);
+  // What the study holds beyond its running statistics, for the up-front
+  // memory estimate (study/run/memory_estimate.h); nullptr: nothing (streamed).
+  std::vector<MemoryPart> (*memory)(const Study& study, const MemoryContext& context);
   // Runs the study and writes its reports.
   StudyOutcome (*run)(const Study& study, const StudyRunOptions& options);
 };

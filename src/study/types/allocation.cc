@@ -226,16 +226,19 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
     search(ConfigReader(empty, r.KeyPath("search"),
                         r.resolved() ? &r.resolved()->Set("search", ConfigNode::Map()) : nullptr));
   }
-  // Both corners of the box must be valid studies (a bound outside what the
-  // key accepts is caught here, before any work).
+}
+
+// Both corners of the box must be valid studies (a bound outside what the
+// key accepts is caught here, after ReadStudy and before any work).
+void CheckAllocation(Study* study) {
   for (const bool upper : {false, true}) {
     std::vector<double> values;
-    for (const AllocationParameter& p : settings->parameters) {
+    for (const AllocationParameter& p : study->allocation.parameters) {
       const auto [lower_value, upper_value] = WrittenBounds(p);
       values.push_back(upper ? upper_value : lower_value);
     }
     try {
-      AllocationPoint(study, values, study.seed, study.samples);
+      AllocationPoint(*study, values, study->seed, study->samples);
     } catch (const InputError& e) {
       throw InputError(std::string(e.what()) + " (allocation: every parameter at its " +
                        (upper ? "upper" : "lower") + " bound)");
@@ -970,6 +973,14 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
   outcome.samples_done = progress.done();
   outcome.samples_total = progress.total();
   return outcome;
+}
+
+std::vector<MemoryPart> AllocationMemory(const Study& study, const MemoryContext& c) {
+  const std::int64_t v = study.allocation.verification_samples;
+  const bool fresh = v > study.samples;
+  const std::uint64_t most = fresh ? static_cast<std::uint64_t>(v) : c.samples;
+  return {
+      ValuesMemory(1, most, c.holes, fresh ? "allocation.verification_samples" : "study.samples")};
 }
 
 }  // namespace posebudget

@@ -23,6 +23,10 @@
 // reported with its interval.
 #pragma once
 
+#include <vector>
+
+#include "study/run/memory_estimate.h"
+
 #include "study/run/variant_runs.h"
 
 namespace posebudget {
@@ -32,7 +36,14 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
 
 // The most samples the allocation may simulate: the design runs, one per
 // trust-region step, and the fresh verification.
+// The allocation type's check, after ReadStudy: the study with every
+// parameter at its lower, then its upper bound is valid.
+void CheckAllocation(Study* study);
+
 std::int64_t AllocationSamples(const Study& study);
 StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options);
+
+// What the study holds beyond its running statistics (StudyTypeEntry::memory).
+std::vector<MemoryPart> AllocationMemory(const Study& study, const MemoryContext& c);
 
 }  // namespace posebudget

@@ -10,19 +10,30 @@
 // reference holes change.
 #pragma once
 
+#include <vector>
+
+#include "study/run/memory_estimate.h"
+
 #include "study/run/variant_runs.h"
 
 namespace posebudget {
 
 // Reads the `scenarios` section; each variant is validated by reading the
 // study with its override applied (errors name the scenario).
-void ReadScenarioSettings(const ConfigReader& r, const Study& study, ScenarioSettings* settings);
+void ReadScenarioSettings(const ConfigReader& r, ScenarioSettings* settings);
 
 // The study with scenario `index`'s override applied, as a plain Monte Carlo
 // study.
 Study ReadScenarioStudy(const Study& study, std::size_t index);
 
+// The scenario type's check, after ReadStudy: each scenario read again,
+// its warnings added to the study's.
+void CheckScenarios(Study* study);
+
 std::int64_t ScenarioSamples(const Study& study);
 StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options);
+
+// What the study holds beyond its running statistics (StudyTypeEntry::memory).
+std::vector<MemoryPart> ScenarioMemory(const Study& study, const MemoryContext& c);
 
 }  // namespace posebudget
