@@ -962,8 +962,8 @@ std::vector<MemoryPart> AllocationMemory(const Study& study, const MemoryContext
   const std::int64_t v = study.allocation.verification_samples;
   const bool fresh = v > study.samples;
   const std::uint64_t most = fresh ? static_cast<std::uint64_t>(v) : c.samples;
-  return {
-      ValuesMemory(1, most, c.holes, fresh ? "allocation.verification_samples" : "study.samples")};
+  return {ValuesMemory(1, most, c.holes,
+                       fresh ? "allocation.search.verification_samples" : "study.samples")};
 }
 
 }  // namespace posebudget

@@ -461,7 +461,7 @@ std::vector<MemoryPart> LayoutMemory(const Study& study, const MemoryContext& c)
   const std::uint64_t l = study.layouts.layouts.size();
   const std::uint64_t m = study.layouts.metrics.size();
   return {ValuesMemory((l + 1) * (m + 2), c.samples, c.holes, c.samples_key),
-          KeptMemory(l + 1, c.per_run, "layouts.layouts", "layouts"),
+          KeptMemory(l + 1, c.per_run, "layouts.variants", "layouts"),
           BootstrapMemory(c.samples, c.holes, c.threads, c.samples_key)};
 }
 
