@@ -44,6 +44,16 @@ int ReportWarnings(const Study& study, bool strict) {
   return 2;
 }
 
+// Loads the study; a long check of its variants (thousands of scenarios)
+// shows how far it is on the progress line, which is cleared after.
+Study LoadStudyShowingChecks(const std::string& file, const StudyOverrides& overrides, bool quiet,
+                             bool forced) {
+  ProgressLine line(0, quiet, forced);
+  Study study = LoadStudy(file, overrides, [&line](const std::string& what) { line.Phase(what); });
+  line.Finish();
+  return study;
+}
+
 const char* const kStrictHelp =
     "Treat validation warnings (values outside the typical range of real cells, drill holes "
     "the nominal cell cannot reach) as errors: exit 2 before any work";
@@ -112,7 +122,8 @@ CommandAction AddRunCommand(CLI::App& app) {
   AddMemoryLimitOption(command, &args->memory_limit);
   return [command, args]() -> int {
     if (!command->parsed()) return -1;
-    const Study study = LoadStudy(args->study_file, StudyOverrides{args->samples, args->seed});
+    const Study study = LoadStudyShowingChecks(
+        args->study_file, StudyOverrides{args->samples, args->seed}, args->quiet, args->progress);
     if (const int status = ReportWarnings(study, args->strict); status >= 0) return status;
     const int threads = args->threads > 0 ? args->threads : omp_get_max_threads();
     CheckStudyMemory(study, threads, args->memory_limit);
@@ -161,7 +172,7 @@ CommandAction AddValidateCommand(CLI::App& app) {
   AddMemoryLimitOption(command, memory_limit.get());
   return [command, file, strict, memory_limit]() -> int {
     if (!command->parsed()) return -1;
-    const Study study = LoadStudy(*file);
+    const Study study = LoadStudyShowingChecks(*file, {}, false, false);
     if (const int status = ReportWarnings(study, *strict); status >= 0) return status;
     const std::string memory = CheckStudyMemory(study, omp_get_max_threads(), *memory_limit);
     int sources_on = 0;

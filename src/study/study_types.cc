@@ -28,7 +28,9 @@ void ReadLayouts(const ConfigReader& r, Study* study) {
 void ReadSweep(const ConfigReader& r, Study* study) {
   ReadSweepSettings(r, study->source.tree, &study->sweep);
 }
-void CheckSweep(Study* study) { CheckSweepValues(study->source, study->sweep); }
+void CheckSweep(Study* study, const std::function<void(const std::string&)>&) {
+  CheckSweepValues(study->source, study->sweep);
+}
 void ReadLayoutOptimisationSection(const ConfigReader& r, Study* study) {
   ReadLayoutOptimisation(r, *study, &study->layout_optimisation);
 }

@@ -688,13 +688,14 @@ void ApplyOverrides(StudyTree* tree, const StudyOverrides& overrides) {
   set("seed", overrides.seed, "--seed");
 }
 
-Study LoadStudy(const std::string& path, const StudyOverrides& overrides) {
+Study LoadStudy(const std::string& path, const StudyOverrides& overrides,
+                const std::function<void(const std::string&)>& phase) {
   StudyTree tree = LoadStudyTree(path);
   ApplyOverrides(&tree, overrides);
   Study study = ReadStudy(tree);
   // After the read, not inside it: the checks read the study's variants
   // again (ReadStudy on plain trees), which then never calls back here.
-  if (const auto check = StudyTypeOf(study.type).check) check(&study);
+  if (const auto check = StudyTypeOf(study.type).check) check(&study, phase);
   return study;
 }
 

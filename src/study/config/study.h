@@ -201,7 +201,9 @@ void ApplyOverrides(StudyTree* tree, const StudyOverrides& overrides);
 // Reads and validates a study from its tree. Throws ConfigError / InputError.
 Study ReadStudy(const StudyTree& tree);
 // All three, then the type's check of its variants (StudyTypeEntry::check).
-Study LoadStudy(const std::string& path, const StudyOverrides& overrides = {});
+// `phase` (may be empty) hears how far the type's check is.
+Study LoadStudy(const std::string& path, const StudyOverrides& overrides = {},
+                const std::function<void(const std::string&)>& phase = {});
 
 // Sets the number at `path` ("a.b[2].c") in the tree; throws InputError
 // naming the path if it does not lead to an existing scalar.

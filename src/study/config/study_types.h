@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,7 +45,9 @@ struct StudyTypeEntry {
   // allocation corners: each read again as a plain study) and adds their
   // warnings; LoadStudy runs it after ReadStudy, so that ReadStudy never
   // reaches itself. nullptr: none.
-  void (*check)(Study* study);
+  // `phase` (may be empty) hears how far a long check is ("checking
+  // scenarios: 120 of 3000").
+  void (*check)(Study* study, const std::function<void(const std::string&)>& phase);
   std::int64_t min_samples;  // of study.samples
   // study.precision: whether the type runs to a precision, and the figures
   // it can follow besides the panel statistics (see study/precision.h).

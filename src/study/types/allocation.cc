@@ -231,7 +231,7 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
 
 // Both corners of the box must be valid studies (a bound outside what the
 // key accepts is caught here, after ReadStudy and before any work).
-void CheckAllocation(Study* study) {
+void CheckAllocation(Study* study, const std::function<void(const std::string&)>&) {
   for (const bool upper : {false, true}) {
     std::vector<double> values;
     for (const AllocationParameter& p : study->allocation.parameters) {

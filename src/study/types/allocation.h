@@ -38,7 +38,7 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
 // trust-region step, and the fresh verification.
 // The allocation type's check, after ReadStudy: the study with every
 // parameter at its lower, then its upper bound is valid.
-void CheckAllocation(Study* study);
+void CheckAllocation(Study* study, const std::function<void(const std::string&)>& phase);
 
 std::int64_t AllocationSamples(const Study& study);
 StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options);

@@ -83,8 +83,12 @@ Study ReadScenarioStudy(const Study& study, std::size_t index) {
 // pieces it swaps in) and its reachability are warned about as the study's
 // are, naming the scenario; a warning the study itself gives is not
 // repeated.
-void CheckScenarios(Study* study) {
-  for (std::size_t i = 0; i < study->scenarios.variants.size(); ++i) {
+void CheckScenarios(Study* study, const std::function<void(const std::string&)>& phase) {
+  const std::size_t n = study->scenarios.variants.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (phase) {
+      phase("checking scenarios: " + std::to_string(i + 1) + " of " + std::to_string(n));
+    }
     const ScenarioVariant& variant = study->scenarios.variants[i];
     Study read = ReadScenarioStudy(*study, i);
     // Paired differences and the per-hole map compare hole by hole.

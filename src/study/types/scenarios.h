@@ -28,7 +28,7 @@ Study ReadScenarioStudy(const Study& study, std::size_t index);
 
 // The scenario type's check, after ReadStudy: each scenario read again,
 // its warnings added to the study's.
-void CheckScenarios(Study* study);
+void CheckScenarios(Study* study, const std::function<void(const std::string&)>& phase);
 
 std::int64_t ScenarioSamples(const Study& study);
 StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options);
