@@ -29,7 +29,8 @@ const std::string kSource = POSEBUDGET_SOURCE_DIR;
 
 std::string WithSamples(std::string text, long long samples) {
   return std::regex_replace(text, std::regex(R"(samples: \d+)"),
-                            "samples: " + std::to_string(samples), std::regex_constants::format_first_only);
+                            "samples: " + std::to_string(samples),
+                            std::regex_constants::format_first_only);
 }
 
 // The shipped scenarios study with `count` one-line scenarios (the study as
@@ -94,10 +95,10 @@ TEST_F(BoundsTest, HugeSampleCountIsRefusedWithTheEstimateAndItsKey) {
 // A budget run to a precision grows in rounds up to its max_samples: that,
 // not the first round's samples, is what the estimate takes and names.
 TEST_F(BoundsTest, PrecisionMaxSamplesIsWhatTheEstimateTakes) {
-  std::string text = std::regex_replace(
-      ShippedStudyText("budget"), std::regex(R"(\n  samples: \d+)"),
-      "\n  samples: 100\n  precision:\n    max_samples: 70000000\n    targets:\n"
-      "      - {statistic: total_index, tolerance: 0.001}");
+  std::string text =
+      std::regex_replace(ShippedStudyText("budget"), std::regex(R"(\n  samples: \d+)"),
+                         "\n  samples: 100\n  precision:\n    max_samples: 70000000\n    targets:\n"
+                         "      - {statistic: total_index, tolerance: 0.001}");
   const fs::path study = Write("budget.yaml", text);
   const auto r = RunPosebudget("validate " + study.string());
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -111,8 +112,8 @@ TEST_F(BoundsTest, FineHistogramsAreRefusedAboveTheGivenLimit) {
   text += "statistics: {octave_bins: 4096, position_bin_mm: 1.0e-6}\n";
   const fs::path study = Write("fine.yaml", text);
   for (const std::string command : {"validate ", "run --quiet --samples 50 "}) {
-    const auto r = RunPosebudget(command + study.string() + " --memory-limit 200M",
-                                 temp_.path().string());
+    const auto r =
+        RunPosebudget(command + study.string() + " --memory-limit 200M", temp_.path().string());
     EXPECT_EQ(r.exit_code, 2) << command << r.err;
     EXPECT_NE(r.err.find("more than the limit of 200 MB (--memory-limit)"), std::string::npos)
         << r.err;
@@ -129,6 +130,10 @@ TEST_F(BoundsTest, FineHistogramsAreRefusedAboveTheGivenLimit) {
 // the studies that cannot fit, so it should neither miss a term (peak far
 // above) nor cry wolf (far below).
 TEST_F(BoundsTest, EstimateIsWithinAFactorOfTheMeasuredPeak) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine make the peak RSS not the "
+                  "program's; the Release pass measures it";
+#endif
   constexpr double kFactor = 2.0;
   struct Case {
     std::string name, text;
@@ -150,10 +155,10 @@ TEST_F(BoundsTest, EstimateIsWithinAFactorOfTheMeasuredPeak) {
     const double peak = PeakMb(out / "manifest.json");
     ASSERT_GT(estimate, 0.0) << v.out;
     ASSERT_GT(peak, 0.0);
-    EXPECT_LT(estimate, kFactor * peak) << c.name << ": estimate " << estimate << " MB, peak "
-                                        << peak << " MB";
-    EXPECT_GT(estimate, peak / kFactor) << c.name << ": estimate " << estimate << " MB, peak "
-                                        << peak << " MB";
+    EXPECT_LT(estimate, kFactor * peak)
+        << c.name << ": estimate " << estimate << " MB, peak " << peak << " MB";
+    EXPECT_GT(estimate, peak / kFactor)
+        << c.name << ": estimate " << estimate << " MB, peak " << peak << " MB";
   }
 }
 
@@ -161,6 +166,10 @@ TEST_F(BoundsTest, EstimateIsWithinAFactorOfTheMeasuredPeak) {
 // panel, whatever the samples) until the end: 40 one-line scenarios peaked
 // ~400 MB above 2. Now only the reference's and the current one are held.
 TEST_F(BoundsTest, ScenarioMemoryDoesNotGrowWithTheirNumber) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine make the peak RSS not the "
+                  "program's; the Release pass measures it";
+#endif
   double peak[2] = {0.0, 0.0};
   const int counts[2] = {2, 40};
   for (int i = 0; i < 2; ++i) {
@@ -187,9 +196,10 @@ std::string LayoutStudy(const std::string& search, int resamples, long long samp
 // `starts: 1000` with 10^8 evaluations each would search for days: refused
 // at validation (exit 2), naming the search key.
 TEST_F(BoundsTest, SearchBudgetOfHoursIsRefused) {
-  const fs::path study = Write(
-      "lo.yaml",
-      LayoutStudy("{starts: 1000, global_evaluations: 100000000, local_evaluations: 6000}", 20, 24));
+  const fs::path study =
+      Write("lo.yaml",
+            LayoutStudy("{starts: 1000, global_evaluations: 100000000, local_evaluations: 6000}",
+                        20, 24));
   const auto r = RunPosebudget("validate " + study.string());
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("layout_optimisation.search"), std::string::npos) << r.err;
@@ -221,8 +231,8 @@ TEST_F(BoundsTest, PairedBootstrapsHearInterrupts) {
                                  "bootstrap_resamples: 100000");
   const fs::path s = Write("scenarios.yaml", scenarios);
   const fs::path lo = Write(
-      "lo.yaml", LayoutStudy("{starts: 1, global_evaluations: 200, local_evaluations: 200}",
-                             100000, 400));
+      "lo.yaml",
+      LayoutStudy("{starts: 1, global_evaluations: 200, local_evaluations: 200}", 100000, 400));
   for (const fs::path& study : {s, lo}) {
     const fs::path out = temp_.path() / ("out_" + study.stem().string());
     const auto r = RunAndSignalWhen(
