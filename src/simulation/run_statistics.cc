@@ -189,7 +189,6 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
       AxisCapability& own = hole_capability_[i][a];
       const bool out = own.Add(x, lower, upper);
       ++own.samples;
-      own.samples_beyond += out;
       own.beyond_squares += out;
       panel_capability_[a].Add(x, lower, upper);
       beyond[a] += out;
@@ -203,7 +202,6 @@ void RunStatistics::Add(std::int64_t sample_index, const SampleResult& sample) {
   }
   for (std::size_t a = 0; a < kCapabilityAxes; ++a) {
     panel_capability_[a].samples += drilled_any;
-    panel_capability_[a].samples_beyond += beyond[a] > 0;
     panel_capability_[a].beyond_squares += beyond[a] * beyond[a];
   }
 }

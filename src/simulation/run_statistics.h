@@ -62,17 +62,15 @@ struct SpecLimits {
 constexpr int kCapabilityAxes = 3;  // Tag X, Tag Y, normal (countersink depth)
 const char* CapabilityAxisName(int axis);
 double CapabilityValue(const HoleResidual& r, int axis);
-// `samples`, `samples_beyond`: the samples that drilled a hole of the set
-// and those with at least one of them beyond a limit; `beyond_squares` the
+// `samples`: the samples that drilled a hole of the set; `beyond_squares` the
 // sum of the squared count beyond per sample (the panel's unit of
-// independence, for the rare-event interval; for one hole they are n,
-// below + above and below + above).
+// independence, for the rare-event interval; for one hole they are n and
+// below + above).
 struct AxisCapability {
   ExactMoments moments;
   std::int64_t below = 0;
   std::int64_t above = 0;
   std::int64_t samples = 0;
-  std::int64_t samples_beyond = 0;
   std::int64_t beyond_squares = 0;  // sum over samples of (holes beyond)^2
   // Returns whether x is beyond a limit.
   bool Add(double x, double lower, double upper) {
@@ -86,7 +84,6 @@ struct AxisCapability {
     below += o.below;
     above += o.above;
     samples += o.samples;
-    samples_beyond += o.samples_beyond;
     beyond_squares += o.beyond_squares;
   }
 };
