@@ -41,29 +41,43 @@ void ReadAllocation(const ConfigReader& r, Study* study) {
   ReadAllocationSettings(r, *study, &study->allocation);
 }
 
+DifferenceVariants LayoutDifferences(const Study& study) {
+  return {&study.layouts.metrics, "layouts", "layout", study.layouts.layouts.size()};
+}
+// The workpiece's own layout and at least one found one.
+DifferenceVariants LayoutOptimisationDifferences(const Study& study) {
+  return {&study.layout_optimisation.metrics, "layout_optimisation", "layout", 2};
+}
+DifferenceVariants ScenarioDifferences(const Study& study) {
+  return {&study.scenarios.metrics, "scenarios", "scenario", study.scenarios.variants.size()};
+}
+
 // New study types add one row here.
 // clang-format off
 const StudyTypeEntry kStudyTypes[] = {
-    // type, name, section, section reader, check, least samples, precision, its figures,
-    //   samples, memory, runner
-    {StudyType::kMonteCarlo, "monte_carlo", nullptr, nullptr, nullptr, 1, true, {},
+    // type, name, section, section reader, check, least samples, precision figures,
+    //   paired differences, samples, memory, runner
+    {StudyType::kMonteCarlo, "monte_carlo", nullptr, nullptr, nullptr, 1, {}, nullptr,
      MonteCarloSamples, nullptr, RunMonteCarloStudy},
     // The Sobol estimators take variances over the base samples: two at least.
-    {StudyType::kBudget, "budget", "budget", ReadBudget, nullptr, 2, true,
-     {"total_index", "first_order_index"},
+    {StudyType::kBudget, "budget", "budget", ReadBudget, nullptr, 2,
+     {"total_index", "first_order_index"}, nullptr,
      BudgetSamples, BudgetMemory, RunAnalysed<AnalyseBudgetStudy>},
-    {StudyType::kLayouts, "layouts", "layouts", ReadLayouts, nullptr, 1, true,
-     {"p95_difference", "mean_difference"},
+    {StudyType::kLayouts, "layouts", "layouts", ReadLayouts, nullptr, 1,
+     {"p95_difference", "mean_difference"}, LayoutDifferences,
      LayoutSamples, LayoutMemory, RunAnalysed<AnalyseLayoutStudy>},
-    {StudyType::kSweep, "sweep", "sweep", ReadSweep, CheckSweep, 1, true, {"allocated_value"},
+    {StudyType::kSweep, "sweep", "sweep", ReadSweep, CheckSweep, 1, {"allocated_value"}, nullptr,
      SweepSamples, SweepMemory, RunAnalysed<AnalyseSweepStudy>},
     {StudyType::kLayoutOptimisation, "layout_optimisation", "layout_optimisation",
-     ReadLayoutOptimisationSection, nullptr, 1, false, {},
+     ReadLayoutOptimisationSection, nullptr, 1, {"p95_difference", "mean_difference"},
+     LayoutOptimisationDifferences,
      LayoutOptimisationSamples, LayoutOptimisationMemory, RunLayoutOptimisationStudy},
-    {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, CheckScenarios, 1, false, {},
-     ScenarioSamples, ScenarioMemory, RunScenarioStudy},
-    {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, CheckAllocation, 1, false,
-     {},
+    {StudyType::kScenarios, "scenarios", "scenarios", ReadScenarios, CheckScenarios, 1,
+     {"p95_difference"}, ScenarioDifferences,
+     ScenarioSamples, ScenarioMemory, RunAnalysed<AnalyseScenarioStudy>},
+    // Its rounds grow the fresh verification run (RunAllocationStudy).
+    {StudyType::kAllocation, "allocation", "allocation", ReadAllocation, CheckAllocation, 1, {},
+     nullptr,
      AllocationSamples, AllocationMemory, RunAllocationStudy},
 };
 // clang-format on
@@ -86,17 +100,6 @@ std::vector<const StudyTypeEntry*> StudyTypeEntries() {
   std::vector<const StudyTypeEntry*> entries;
   for (const StudyTypeEntry& entry : kStudyTypes) entries.push_back(&entry);
   return entries;
-}
-
-std::string StudyTypesRunningToPrecision() {
-  std::vector<std::string> names;
-  for (const StudyTypeEntry& entry : kStudyTypes)
-    if (entry.precision) names.push_back(entry.name);
-  std::string text;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    text += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
-  }
-  return text;
 }
 
 std::vector<std::string> StudyTypeNames() {

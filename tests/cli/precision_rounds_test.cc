@@ -1,5 +1,5 @@
 // study.precision for the studies made of several runs (budget, layouts,
-// sweep), through the binary. They go in rounds of whole studies at growing
+// sweep, scenarios, layout_optimisation, allocation), through the binary. They go in rounds of whole studies at growing
 // sample counts (study/precision.h). Checked against exact truths:
 // - every report is byte-identical for 1, 2 and 3 threads;
 // - the final round's reports are byte-identical to those of a fixed run of
@@ -27,10 +27,17 @@ using testing::WriteWholeFile;
 // testing::ShippedStudyText(name) at `samples`, with `precision` (YAML text
 // of study.precision, empty: none) in its study section; a budget with
 // three groups (fewer runs: the mechanism is the same).
+// An allocation's rounds grow its fresh verification run: `samples` is that
+// run's, and the search keeps 20 samples.
 std::string StudyText(const std::string& name, int samples, const std::string& precision) {
   std::string text = testing::ShippedStudyText(name);
+  const int study_samples = name == "allocation" ? 20 : samples;
   text = std::regex_replace(text, std::regex(R"(\n  samples: \d+)"),
-                            "\n  samples: " + std::to_string(samples) + precision);
+                            "\n  samples: " + std::to_string(study_samples) + precision);
+  if (name == "allocation") {
+    text = std::regex_replace(text, std::regex(R"(verification_samples: \d+)"),
+                              "verification_samples: " + std::to_string(samples));
+  }
   if (name == "budget") {
     text +=
         "  groups:\n"
@@ -117,6 +124,28 @@ TEST_P(PrecisionRounds, GoesInRoundsToMaxSamplesIdenticallyForAnyThreadCount) {
   EXPECT_EQ(*rounds.begin(), c.samples);
   EXPECT_EQ(*rounds.rbegin(), c.max_samples);
 
+  if (c.study == "allocation") {
+    // The search runs once, on the study's samples, with the margin it
+    // needs for the first round's fresh run: its rows are those of a fixed
+    // run at the first count, and only the fresh verification (the last
+    // row) grew, to max_samples.
+    const fs::path fixed_study = directory_ / "fixed.yaml";
+    WriteWholeFile(fixed_study, StudyText(c.study, c.samples, ""));
+    const fs::path fixed = directory_ / "fixed";
+    const auto result =
+        RunPosebudget("run " + fixed_study.string() + " --quiet --out " + fixed.string());
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const std::vector<CsvRow> search_rows =
+        ParseCsv(ReadWholeFile(first / "cost_allocation_search.csv"), "rounds");
+    const std::vector<CsvRow> fixed_rows =
+        ParseCsv(ReadWholeFile(fixed / "cost_allocation_search.csv"), "fixed");
+    ASSERT_EQ(search_rows.size(), fixed_rows.size());
+    for (std::size_t r = 0; r + 1 < search_rows.size(); ++r)
+      EXPECT_EQ(search_rows[r].fields, fixed_rows[r].fields) << "row " << r;
+    EXPECT_EQ(search_rows.back().fields[1], "verification");
+    EXPECT_EQ(search_rows.back().fields[3], std::to_string(c.max_samples));
+    return;
+  }
   // A fixed run of the final sample count gives the same reports.
   const fs::path fixed_study = directory_ / "fixed.yaml";
   WriteWholeFile(fixed_study, StudyText(c.study, c.max_samples, ""));
@@ -144,7 +173,20 @@ INSTANTIATE_TEST_SUITE_P(
                    "tolerance_deg: 0.0001}\n"},
         RoundsCase{"sweep", 20, 50,
                    "      - {statistic: allocated_value, tolerance: 0.0001}\n"
-                   "      - {metric: holes, statistic: conformance_pct, tolerance: 0.0001}\n"}),
+                   "      - {metric: holes, statistic: conformance_pct, tolerance: 0.0001}\n"},
+        RoundsCase{"scenarios", 20, 50,
+                   "      - {statistic: p95_difference, metric: position_inplane, "
+                   "tolerance_mm: 0.0001}\n"
+                   "      - {metric: holes, statistic: conformance_pct, tolerance: 0.0001}\n"},
+        RoundsCase{"layout_optimisation", 20, 50,
+                   "      - {statistic: p95_difference, metric: position_inplane, "
+                   "tolerance_mm: 0.0001}\n"
+                   "      - {statistic: mean_difference, metric: position_inplane, "
+                   "tolerance_mm: 0.0001}\n"},
+        // The final check: the fresh verification run's figures.
+        RoundsCase{"allocation", 20, 50,
+                   "      - {metric: holes, statistic: conformance_pct, tolerance: 0.0001}\n"
+                   "      - {metric: position_inplane, statistic: mean, tolerance_mm: 0.0001}\n"}),
     [](const ::testing::TestParamInfo<RoundsCase>& info) { return info.param.study; });
 
 // A target met in the first round: one round, stopped by the target.
@@ -183,8 +225,11 @@ TEST(PrecisionRoundsStop, TargetsTheStudyDoesNotComputeAreConfigErrors) {
        "study.precision.targets[0].tolerance_mm: this target's tolerance is 'tolerance' (an index"},
       {"sweep", "      - {statistic: allocated_value, metric: position_3d, tolerance: 0.1}\n",
        "study.precision.targets[0].metric: allocated_value is of the sweep's target"},
-      {"scenarios", "      - {metric: holes, statistic: conformance_pct, tolerance: 1}\n",
-       "running to a precision is implemented for monte_carlo, budget, layouts and sweep"},
+      {"scenarios",
+       "      - {statistic: p95_difference, metric: position_3d, tolerance_mm: 0.1}\n",
+       "study.precision.targets[0].metric: 'position_3d' is not one of scenarios.metrics"},
+      {"allocation", "      - {statistic: p95_difference, metric: position_3d, tolerance_mm: 1}\n",
+       "study.precision.targets[0].statistic: expected one of"},
   };
   for (const auto& [name, target, expected] : cases) {
     WriteWholeFile(

@@ -207,10 +207,6 @@ TEST_F(StudyValidationTest, SpecZonesAndPrecisionSections) {
                   "position_y_mm"});
   ExpectRejected(Study("", "spec: {countersink_depth_mm: {min: 0.1, max: -0.1}}\n"),
                  {"spec.countersink_depth_mm.max: must be greater than min"});
-  ExpectRejected(Study("  type: scenarios\n  precision:\n    max_samples: 100\n    targets:\n"
-                       "      - {metric: holes, statistic: conformance_pct, tolerance: 1}\n"),
-                 {"study.precision.targets: running to a precision is implemented for "
-                  "monte_carlo, budget, layouts and sweep studies; this study is scenarios"});
   ExpectRejected(Study("", "statistics: {confidence: 1.5}\n"),
                  {"statistics.confidence: expected a number in [0.5, 0.9999]"});
 }

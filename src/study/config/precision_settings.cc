@@ -42,11 +42,6 @@ std::string PrecisionTarget::Unit() const {
 
 PrecisionSettings ReadPrecision(const ConfigReader& p, const StudyTypeEntry& study_type,
                                 std::int64_t samples, bool rotation_limit) {
-  if (!study_type.precision) {
-    p.Fail("targets", "running to a precision is implemented for " +
-                          StudyTypesRunningToPrecision() + " studies; this study is " +
-                          study_type.name);
-  }
   std::vector<std::string> statistics = kStatistics;
   // The figures of several runs that the study type can follow besides the
   // panel statistics.

@@ -398,9 +398,12 @@ void CheckPrecisionTargets(const Study& study) {
       }
     }
     if (t.statistic == "p95_difference" || t.statistic == "mean_difference") {
-      metric_of(study.layouts.metrics, "layouts");
-      if (study.layouts.layouts.size() < 2) {
-        fail("statistic", "a difference to the first layout needs at least two layouts");
+      // A difference to the first variant: a layout, a scenario, or the
+      // workpiece's own layout (layout_optimisation verifies two at least).
+      const DifferenceVariants v = StudyTypeOf(study.type).differences(study);
+      metric_of(*v.metrics, v.section);
+      if (v.count < 2) {
+        fail("statistic", std::string("a difference to the first ") + v.what + " needs at least two");
       }
     }
     if (t.statistic == "allocated_value" && !study.sweep.target) {

@@ -28,11 +28,22 @@ enum class StudyType {
 };
 
 class ConfigReader;
+enum class Metric;
 struct Study;
 struct StudyRunOptions;
 struct StudyOutcome;
 struct MemoryPart;
 struct MemoryContext;
+
+// The variants a study's paired differences are between (layouts,
+// scenarios, verified layouts): their metrics, their section, what one is
+// called, and how many there are.
+struct DifferenceVariants {
+  const std::vector<Metric>* metrics;
+  const char* section;
+  const char* what;
+  std::size_t count;
+};
 
 struct StudyTypeEntry {
   StudyType type;
@@ -49,10 +60,12 @@ struct StudyTypeEntry {
   // scenarios: 120 of 3000").
   void (*check)(Study* study, const std::function<void(const std::string&)>& phase);
   std::int64_t min_samples;  // of study.samples
-  // study.precision: whether the type runs to a precision, and the figures
-  // it can follow besides the panel statistics (see study/precision.h).
-  bool precision;
+  // study.precision (every type runs to one): the figures the type can
+  // follow besides the panel statistics (see study/run/precision.h).
   std::vector<std::string> precision_statistics;
+  // What its paired-difference targets (p95_difference, mean_difference)
+  // compare; nullptr: the type has none.
+  DifferenceVariants (*differences)(const Study& study);
   // Samples the study simulates in all (for progress and limits).
   std::int64_t (*samples)(const Study& study);
   // What the study holds beyond its running statistics, for the up-front
@@ -71,7 +84,5 @@ std::vector<const StudyTypeEntry*> StudyTypeEntries();
 // Every type's name, in the table's order (for "expected one of").
 std::vector<std::string> StudyTypeNames();
 const char* StudyTypeName(StudyType type);
-// "monte_carlo, budget, layouts and sweep": the types that run to a precision.
-std::string StudyTypesRunningToPrecision();
 
 }  // namespace posebudget

@@ -144,10 +144,4 @@ LayoutDifference CompareLayouts(const std::vector<double>& x, const std::vector<
   return d;
 }
 
-HoleValue HoleConformance(const SpecLimits& spec) {
-  return [spec](const HoleOutcome& hole) {
-    return hole.HasResidual() && spec.Conforms(hole.compensated) ? 1.0 : 0.0;
-  };
-}
-
 }  // namespace posebudget

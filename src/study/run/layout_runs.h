@@ -63,8 +63,4 @@ LayoutDifference CompareLayouts(const std::vector<double>& baseline,
                                 double confidence, std::uint64_t seed,
                                 const std::atomic<bool>* interrupt = nullptr);
 
-// 1 when the drilled hole meets every spec limit, 0 when it does not or was
-// not drilled (the per-sample mean is then the panel's conformance).
-HoleValue HoleConformance(const SpecLimits& spec);
-
 }  // namespace posebudget

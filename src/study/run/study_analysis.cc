@@ -27,22 +27,29 @@ Estimate EstimateFromInterval(double value, double ci_lo, double ci_hi, double c
 }
 
 StudyOutcome RunInRounds(const Study& study, const StudyRunOptions& options,
-                         const StudyAnalyser& analyse) {
-  StudyProgress progress(options, StudyTypeOf(study.type).samples(study));
+                         const StudyAnalyser& analyse, const RoundSamples& samples) {
+  const StudyTypeEntry& type = StudyTypeOf(study.type);
+  const auto round_samples = [&](const Study& s) { return samples.get ? samples.get(s) : s.samples; };
+  StudyProgress progress(options, type.samples(study));
   // The study at the round's sample count; the last one's analysis is
   // written (its reports refer to it).
   std::unique_ptr<Study> round = std::make_unique<Study>(study);
   StudyAnalysis analysis = analyse(*round, progress);
-  PrecisionRounds rounds(study.precision, analysis.headline, study.samples);
+  PrecisionRounds rounds(study.precision, analysis.headline, round_samples(study));
   for (;;) {
     std::vector<TargetFigure> figures;
     for (const PrecisionTarget& target : rounds.record().figures())
       figures.push_back(analysis.figure(target));
-    const std::int64_t next = rounds.AfterRound(round->samples, figures);
+    const std::int64_t next = rounds.AfterRound(round_samples(*round), figures);
     if (next == 0) break;
     round = std::make_unique<Study>(study);
-    round->samples = next;
-    progress.SetTotal(progress.done() + StudyTypeOf(round->type).samples(*round));
+    if (samples.set) {
+      samples.set(round.get(), next);
+    } else {
+      round->samples = next;
+    }
+    progress.SetTotal(progress.done() +
+                      (samples.later_round ? samples.later_round(*round) : type.samples(*round)));
     analysis = analyse(*round, progress);
   }
   StudyOutcome outcome;

@@ -73,6 +73,19 @@ PairedComparison PairedMeanDifference(const std::vector<double>& x, const std::v
   return c;
 }
 
+MeanInterval SampleMeanInterval(const std::vector<double>& values, int holes) {
+  ExactMoments moments;
+  for (const double m : SampleMeans(values, holes))
+    if (!std::isnan(m)) moments.Add(m);
+  MeanInterval interval;
+  interval.samples = moments.count();
+  if (interval.samples == 0) return interval;
+  interval.mean = moments.Mean();
+  interval.standard_error =
+      std::sqrt(moments.Variance() / static_cast<double>(interval.samples));
+  return interval;
+}
+
 RunControl StudyProgress::Control() {
   RunControl control;
   control.threads = options_.threads;

@@ -113,6 +113,17 @@ VariantResult RunStudyVariant(const Study& variant, std::int64_t count,
 PairedComparison PairedMeanDifference(const std::vector<double>& x, const std::vector<double>& y,
                                       int holes, double confidence);
 
+// The mean of the per-sample panel means (SampleMeans) and its standard
+// error, the sample the unit of independence, from exact moments (the
+// same for any order of the samples). Samples without a value are left
+// out; NaN when a mean is beyond the exact range.
+struct MeanInterval {
+  double mean = 0.0;
+  double standard_error = 0.0;
+  std::int64_t samples = 0;
+};
+MeanInterval SampleMeanInterval(const std::vector<double>& values, int holes);
+
 // Per-sample panel means of a values array: the mean over the holes of
 // sample i (NaN-free holes only); NaN when none.
 std::vector<double> SampleMeans(const std::vector<double>& values, int holes);

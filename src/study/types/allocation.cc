@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <nlopt.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include "io/number_format.h"
 #include "optimisation/layout_search.h"
 #include "study/reports/reports.h"
+#include "study/run/study_analysis.h"
 
 namespace posebudget {
 
@@ -221,6 +223,14 @@ void ReadAllocationSettings(const ConfigReader& r, const Study& study,
     settings->line_search_steps =
         static_cast<int>(s.Integer("line_search_steps", 4, InRange(0, 20)));
     settings->verification_samples = s.Integer("verification_samples", 0, AtLeast(0));
+    // study.precision grows the fresh run (the final check) from here.
+    const std::int64_t fresh =
+        settings->verification_samples > 0 ? settings->verification_samples : study.samples;
+    if (study.precision.enabled() && study.precision.max_samples < fresh) {
+      s.Fail("verification_samples",
+             "study.precision.max_samples (" + std::to_string(study.precision.max_samples) +
+                 ") must be at least the fresh run's samples (" + std::to_string(fresh) + ")");
+    }
   };
   if (!r.ReadOptionalMap("search", search)) {
     const ConfigNode empty = ConfigNode::Map();
@@ -247,12 +257,21 @@ void CheckAllocation(Study* study, const std::function<void(const std::string&)>
   }
 }
 
+namespace {
+
+// The fresh verification run's samples.
+std::int64_t FreshSamples(const Study& study) {
+  const std::int64_t v = study.allocation.verification_samples;
+  return v > 0 ? v : study.samples;
+}
+
+}  // namespace
+
 std::int64_t AllocationSamples(const Study& study) {
   const AllocationSettings& a = study.allocation;
   const std::int64_t runs =
       2 * static_cast<std::int64_t>(a.parameters.size()) + 1 + a.max_steps + a.line_search_steps;
-  return runs * study.samples +
-         (a.verification_samples > 0 ? a.verification_samples : study.samples);
+  return runs * study.samples + FreshSamples(study);
 }
 
 namespace {
@@ -276,30 +295,12 @@ struct Evaluation {
   RunStatistics statistics{0, {}, {}, 0};
 };
 
-// Mean and normal interval of per-sample means (the sample is the unit of
-// independence).
-void MeanInterval(const std::vector<double>& means, double* mean, double* se) {
-  double sum = 0.0, sum_squares = 0.0;
-  std::int64_t n = 0;
-  for (const double m : means) {
-    if (std::isnan(m)) continue;
-    sum += m;
-    sum_squares += m * m;
-    ++n;
-  }
-  *mean = n > 0 ? sum / static_cast<double>(n) : 0.0;
-  const double variance =
-      n > 1 ? std::max(0.0, (sum_squares - sum * sum / static_cast<double>(n)) / (n - 1)) : 0.0;
-  *se = n > 0 ? std::sqrt(variance / static_cast<double>(n)) : 0.0;
-}
-
 class AllocationSearch {
  public:
   AllocationSearch(const Study& study, StudyProgress& progress)
       : study_(study), settings_(study.allocation), progress_(progress) {
     z_ = TwoSidedNormalZ(settings_.confidence);
-    const std::int64_t fresh =
-        settings_.verification_samples > 0 ? settings_.verification_samples : study.samples;
+    const std::int64_t fresh = FreshSamples(study);
     fresh_factor_ = std::sqrt(static_cast<double>(study.samples) / static_cast<double>(fresh));
   }
 
@@ -351,8 +352,9 @@ class AllocationSearch {
     const Study point = AllocationPoint(study_, e.values, seed, samples);
     VariantResult result = RunStudyVariant(point, samples, {ConformingPct(point.spec)}, progress_);
     const int holes = static_cast<int>(point.cell.workpiece.drill_holes.size());
-    double se = 0.0;
-    MeanInterval(SampleMeans(result.values[0], holes), &e.conformance_pct, &se);
+    const MeanInterval conformance = SampleMeanInterval(result.values[0], holes);
+    const double se = conformance.standard_error;
+    e.conformance_pct = conformance.mean;
     e.standard_error_pct = se;
     e.ci_lo = e.conformance_pct - z_ * se;
     e.ci_hi = e.conformance_pct + z_ * se;
@@ -921,45 +923,90 @@ std::string AllocationSummary(const Study& study, const AllocationResult& a) {
 
 }  // namespace
 
-StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options) {
-  const AllocationSettings& settings = study.allocation;
-  StudyProgress progress(options, AllocationSamples(study));
-  AllocationSearch search(study, progress);
+namespace {
+
+// The search on the study's samples: it does not depend on the fresh run's
+// count, so the rounds of study.precision search once.
+struct AllocationSearchResults {
   SearchState state;
-  RunDesign(study, search, progress, &state);
-  RunTrustRegion(study, search, progress, &state);
-  RunLineSearch(study, search, progress, &state);
-  const AllocationU u = AllocationUncertainty(study, search, state);
+  AllocationU u;
+  std::int64_t samples = 0;
+  int runs = 0;
+};
 
-  // The fresh verification: new samples (seed + 1).
-  const std::int64_t fresh_samples =
-      settings.verification_samples > 0 ? settings.verification_samples : study.samples;
-  const std::int64_t search_samples = search.samples();
-  const int search_runs = search.runs();
-  Evaluation fresh = search.Evaluate("verification", state.Best().x, study.seed + 1, fresh_samples);
-  fresh.decision = "fresh verification of the best point";
-  const AllocationResult result{state,          fresh,      u, SearchStatus(state, fresh),
-                                search_samples, search_runs};
+std::shared_ptr<const AllocationSearchResults> SearchAllocation(const Study& study,
+                                                                StudyProgress& progress) {
+  auto r = std::make_shared<AllocationSearchResults>();
+  AllocationSearch search(study, progress);
+  RunDesign(study, search, progress, &r->state);
+  RunTrustRegion(study, search, progress, &r->state);
+  RunLineSearch(study, search, progress, &r->state);
+  r->u = AllocationUncertainty(study, search, r->state);
+  r->samples = search.samples();
+  r->runs = search.runs();
+  return r;
+}
 
+// The final check: the best point on fresh samples (seed + 1).
+struct AllocationCheck {
+  std::shared_ptr<const AllocationSearchResults> search;
+  Evaluation fresh;
+  std::string status;
+  AllocationResult Result() const {
+    return {search->state, fresh, search->u, status, search->samples, search->runs};
+  }
+};
+
+StudyAnalysis AnalyseAllocationCheck(const Study& study,
+                                     std::shared_ptr<const AllocationSearchResults> search,
+                                     StudyProgress& progress) {
+  auto c = std::make_shared<AllocationCheck>();
+  c->search = std::move(search);
+  AllocationSearch evaluator(study, progress);
+  c->fresh = evaluator.Evaluate("verification", c->search->state.Best().x, study.seed + 1,
+                                FreshSamples(study));
+  c->fresh.decision = "fresh verification of the best point";
+  c->status = SearchStatus(c->search->state, c->fresh);
+  StudyAnalysis analysis;
+  analysis.state = c;
+  analysis.manifest_statistics = &c->fresh.statistics;
+  analysis.write = [&study, c](ReportWriter& writer) {
+    WriteAllocationCsv(study, c->Result(), writer.Open("cost_allocation.csv"));
+    WriteSearchCsv(study, c->search->state, c->fresh, writer.Open("cost_allocation_search.csv"));
+    // The usual reports are those of the fresh verification run.
+    writer.WriteRunReports(c->fresh.statistics);
+  };
+  // Precision: a panel figure of the fresh run.
+  analysis.figure = [&study, c](const PrecisionTarget& t) {
+    return TargetFigure{EvaluateTarget(c->fresh.statistics, t, study.uncertainty.confidence),
+                        "fresh verification"};
+  };
+  analysis.headline = {PrecisionTarget{}};  // holes conformance_pct, what the target is of
   // Every text is made before the set is committed: a number that cannot be
   // printed fails the run before it replaces an earlier report set.
-  StudyOutcome outcome;
-  outcome.summary = AllocationSummary(study, result);
-  ReportWriter writer(study, options.output_directory, options.write_html);
-  WriteAllocationCsv(study, result, writer.Open("cost_allocation.csv"));
-  WriteSearchCsv(study, state, fresh, writer.Open("cost_allocation_search.csv"));
-  // The usual reports are those of the fresh verification run.
-  writer.WriteRunReports(fresh.statistics);
-  writer.Commit(progress.Total(), &fresh.statistics);
-  outcome.directory = writer.directory();
-  outcome.reports = writer.names();
-  outcome.samples_done = progress.done();
-  outcome.samples_total = progress.total();
-  return outcome;
+  analysis.summary = AllocationSummary(study, c->Result());
+  return analysis;
+}
+
+}  // namespace
+
+StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& options) {
+  std::shared_ptr<const AllocationSearchResults> search;
+  RoundSamples fresh;
+  fresh.get = FreshSamples;
+  fresh.set = [](Study* round, std::int64_t n) { round->allocation.verification_samples = n; };
+  fresh.later_round = FreshSamples;
+  return RunInRounds(
+      study, options,
+      [&search](const Study& round, StudyProgress& progress) {
+        if (!search) search = SearchAllocation(round, progress);
+        return AnalyseAllocationCheck(round, search, progress);
+      },
+      fresh);
 }
 
 std::vector<MemoryPart> AllocationMemory(const Study& study, const MemoryContext& c) {
-  const std::int64_t v = study.allocation.verification_samples;
+  const std::int64_t v = FreshSamples(study);
   const bool fresh = v > study.samples;
   const std::uint64_t most = fresh ? static_cast<std::uint64_t>(v) : c.samples;
   return {ValuesMemory(1, most, c.holes,

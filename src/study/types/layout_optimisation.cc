@@ -1,12 +1,15 @@
 #include "study/types/layout_optimisation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "io/config_tree.h"
 #include "io/number_format.h"
 #include "study/reports/reports.h"
 #include "study/run/layout_runs.h"
+#include "study/run/study_analysis.h"
 
 namespace posebudget {
 namespace {
@@ -65,20 +68,47 @@ std::string BestLayoutYaml(const std::vector<ReferenceHole>& holes,
   return out.str();
 }
 
-StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOptions& options) {
-  const LayoutOptimisationSettings& settings = study.layout_optimisation;
-  const LayoutObjective objective(study.cell.workpiece.drill_holes, StudyReferenceErrorModel(study),
-                                  settings.objective, settings.component);
-  std::ostringstream summary, warnings;
-  const std::int64_t planned = LayoutOptimisationRuns(study);
-  StudyProgress progress(options, planned * study.samples);
+namespace {
 
-  // 1. The first-order search, k by k.
+// The first-order search, k by k, and the layouts it gives to verify: it
+// depends on the study's geometry and error figures, not on its samples,
+// so the rounds of study.precision search once.
+struct LayoutSearchResults {
   std::vector<SearchOutcome> searches;
   std::int64_t evaluations = 0;
-  double search_seconds = 0.0;
-  int chosen_k = settings.k_max;
+  double seconds = 0.0;
+  int chosen_k = 0;
   bool target_met = false;
+  std::vector<Entry> entries;  // workpiece, user layouts, then the found ones
+  std::string warnings;
+};
+
+// A k whose zones cannot hold k holes with these keep-outs: an input
+// problem, reported at the study's k (exit 2, nothing written).
+[[noreturn]] void ThrowNoFeasibleLayout(const Study& study, int k) {
+  const LayoutOptimisationSettings& settings = study.layout_optimisation;
+  const ConfigNode* section = study.source.tree.Find("layout_optimisation");
+  const ConfigNode* k_node = section ? section->Find("k") : nullptr;
+  throw ConfigError(
+      k_node ? k_node->mark : (section ? section->key_mark : SourceMark{}),
+      "layout_optimisation.k",
+      "no feasible layout of " + std::to_string(k) + " reference holes " +
+          (settings.discrete
+               ? "among the candidates (spacing " + FormatNumber(settings.spacing_mm) + " mm)"
+               : "in zone(s) " + ZoneNames(settings.zones) + " with keep-outs of " +
+                     FormatNumber(study.workpiece_surface->keep_out.drill_hole_mm) +
+                     " mm to drill holes and " +
+                     FormatNumber(study.workpiece_surface->keep_out.reference_hole_mm) +
+                     " mm between reference holes") +
+          ": enlarge the zones, relax the keep-outs or lower k");
+}
+
+// Searches k = k_min ... k_max, stopping at the first k whose best layout
+// meets the objective target.
+void SearchEachK(const Study& study, const LayoutObjective& objective, StudyProgress& progress,
+                 LayoutSearchResults* r) {
+  const LayoutOptimisationSettings& settings = study.layout_optimisation;
+  r->chosen_k = settings.k_max;
   for (int k = settings.k_min; k <= settings.k_max; ++k) {
     SearchControl control;
     control.interrupt = progress.interrupt();
@@ -93,51 +123,39 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
                           : SearchContinuousLayouts(objective, *study.workpiece_surface,
                                                     settings.zones, k, settings.search, control);
     if (s.interrupted) progress.ThrowIfInterrupted();
-    evaluations += s.evaluations;
-    search_seconds += s.seconds;
-    if (s.layouts.empty() || !s.layouts.front().feasible) {
-      // An input problem: the zones cannot hold k holes with these
-      // keep-outs. Reported at the study's k (exit 2, nothing written).
-      const ConfigNode* section = study.source.tree.Find("layout_optimisation");
-      const ConfigNode* k_node = section ? section->Find("k") : nullptr;
-      throw ConfigError(
-          k_node ? k_node->mark : (section ? section->key_mark : SourceMark{}),
-          "layout_optimisation.k",
-          "no feasible layout of " + std::to_string(k) + " reference holes " +
-              (settings.discrete
-                   ? "among the candidates (spacing " + FormatNumber(settings.spacing_mm) + " mm)"
-                   : "in zone(s) " + ZoneNames(settings.zones) + " with keep-outs of " +
-                         FormatNumber(study.workpiece_surface->keep_out.drill_hole_mm) +
-                         " mm to drill holes and " +
-                         FormatNumber(study.workpiece_surface->keep_out.reference_hole_mm) +
-                         " mm between reference holes") +
-              ": enlarge the zones, relax the keep-outs or lower k");
-    }
+    r->evaluations += s.evaluations;
+    r->seconds += s.seconds;
+    if (s.layouts.empty() || !s.layouts.front().feasible) ThrowNoFeasibleLayout(study, k);
     const double best = s.layouts.front().objective_mm;
-    searches.push_back(std::move(s));
+    r->searches.push_back(std::move(s));
     if (settings.target_mm && best <= *settings.target_mm) {
-      chosen_k = k;
-      target_met = true;
-      break;
+      r->chosen_k = k;
+      r->target_met = true;
+      return;
     }
   }
-  if (settings.target_mm && !target_met) {
+}
+
+// What to verify: the workpiece's own layout (the baseline of every paired
+// difference), the user's, then the best found ones; and the warnings of
+// the search.
+void ChooseEntries(const Study& study, const LayoutObjective& objective, LayoutSearchResults* r) {
+  const LayoutOptimisationSettings& settings = study.layout_optimisation;
+  std::ostringstream warnings;
+  if (settings.target_mm && !r->target_met) {
     warnings << "warning: no k in [" << settings.k_min << ", " << settings.k_max
              << "] meets the objective target of " << FormatNumber(*settings.target_mm)
              << " mm; verifying the best layouts of k = " << settings.k_max << "\n";
   }
-
-  // 2. What to verify: the workpiece's own layout (the baseline of every
-  // paired difference), the user's, then the best found ones.
-  std::vector<Entry> entries;
+  std::vector<Entry>& entries = r->entries;
   entries.push_back({"workpiece", "workpiece", study.cell.workpiece.reference_holes,
                      LayoutObjectiveOf(objective, study.cell.workpiece.reference_holes), nullptr});
   for (const NamedLayout& u : settings.user_layouts) {
     entries.push_back({u.name, "user", u.holes, LayoutObjectiveOf(objective, u.holes), nullptr});
   }
   const bool per_k = !settings.target_mm && settings.k_min != settings.k_max;
-  for (const SearchOutcome& s : searches) {
-    if (!per_k && s.layouts.front().k != chosen_k) continue;
+  for (const SearchOutcome& s : r->searches) {
+    if (!per_k && s.layouts.front().k != r->chosen_k) continue;
     const int take = per_k ? 1 : settings.verify;
     int taken = 0;
     for (std::size_t i = 0; i < s.layouts.size() && taken < take; ++i) {
@@ -148,7 +166,7 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
       ++taken;
     }
   }
-  for (const SearchOutcome& s : searches) {
+  for (const SearchOutcome& s : r->searches) {
     for (const FoundLayout& f : s.layouts) {
       if (!f.converged) {
         warnings << "warning: k = " << f.k << ", start " << f.start << ": " << f.status << "\n";
@@ -160,154 +178,185 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
       }
     }
   }
+  r->warnings = warnings.str();
+}
 
-  // 3. The full Monte Carlo of each, on common random numbers.
+std::shared_ptr<const LayoutSearchResults> SearchLayouts(const Study& study,
+                                                         StudyProgress& progress) {
+  const LayoutOptimisationSettings& settings = study.layout_optimisation;
+  const LayoutObjective objective(study.cell.workpiece.drill_holes, StudyReferenceErrorModel(study),
+                                  settings.objective, settings.component);
+  auto r = std::make_shared<LayoutSearchResults>();
+  SearchEachK(study, objective, progress, r.get());
+  ChooseEntries(study, objective, r.get());
+  return r;
+}
+
+// The full Monte Carlo of every entry on common random numbers, and the
+// paired differences to the workpiece's layout. The winner is the found
+// layout with the lowest Monte Carlo panel p95 of the first metric.
+struct Verification {
+  std::shared_ptr<const LayoutSearchResults> search;
+  std::vector<LayoutRun> runs;
+  std::vector<std::vector<LayoutDifference>> differences;  // [entry][metric]
+  std::vector<PairedComparison> conformance;               // holes conformance, %
+  std::size_t winner = 0;
+};
+
+std::shared_ptr<const Verification> VerifyLayouts(
+    const Study& study, std::shared_ptr<const LayoutSearchResults> search,
+    StudyProgress& progress) {
+  const LayoutOptimisationSettings& settings = study.layout_optimisation;
+  const std::vector<Entry>& entries = search->entries;
+  auto v = std::make_shared<Verification>();
+  v->search = std::move(search);
+  const std::int64_t planned = LayoutOptimisationRuns(study);
   progress.AddToTotal((static_cast<std::int64_t>(entries.size()) - planned) * study.samples);
   const InverseKinematics ik = MakeInverseKinematics(study);
   std::vector<HoleValue> values = LayoutRunValues(settings.metrics);
-  values.push_back(HoleConformance(study.spec));
+  values.push_back(ConformingPct(study.spec));
   const std::size_t metrics = settings.metrics.size();
   const std::size_t conformance_index = metrics + 2;
-  std::vector<LayoutRun> runs;
   for (const Entry& e : entries) {
-    runs.push_back(RunLayout(study, ik, e.holes, values, progress));  // throws if interrupted
+    v->runs.push_back(RunLayout(study, ik, e.holes, values, progress));  // throws if interrupted
   }
-  StudyOutcome outcome;
-  outcome.samples_done = progress.done();
-  outcome.samples_total = progress.total();
-
-  // 4. Paired differences to the workpiece's layout; the winner is the
-  // found layout with the lowest Monte Carlo panel p95 of the first metric.
   const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
   const int resamples = settings.bootstrap_resamples;
-  std::vector<std::vector<LayoutDifference>> differences(entries.size());
-  std::vector<PairedComparison> conformance(entries.size());
-  std::size_t winner = entries.size();
+  v->differences.resize(entries.size());
+  v->winner = entries.size();
   for (std::size_t l = 0; l < entries.size(); ++l) {
     progress.Phase("paired bootstrap: layout " + std::to_string(l + 1) + " of " +
                    std::to_string(entries.size()) + ", " + std::to_string(resamples) +
                    " resamples");
+    const std::vector<std::vector<double>>& baseline = v->runs[0].result.values;
+    const std::vector<std::vector<double>>& run = v->runs[l].result.values;
     for (std::size_t m = 0; m < metrics; ++m) {
-      differences[l].push_back(CompareLayouts(runs[0].result.values[m], runs[l].result.values[m],
-                                              holes, resamples, settings.confidence, study.seed,
-                                              progress.interrupt()));
+      v->differences[l].push_back(CompareLayouts(baseline[m], run[m], holes, resamples,
+                                                 settings.confidence, study.seed,
+                                                 progress.interrupt()));
       progress.ThrowIfInterrupted();
     }
-    PairedDifference c;
-    const std::vector<double> x = SampleMeans(runs[0].result.values[conformance_index], holes);
-    const std::vector<double> y = SampleMeans(runs[l].result.values[conformance_index], holes);
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (!std::isnan(x[i]) && !std::isnan(y[i])) c.Add(100.0 * x[i], 100.0 * y[i]);
-    }
-    conformance[l] = c.Compare(settings.confidence);
+    v->conformance.push_back(PairedMeanDifference(baseline[conformance_index],
+                                                  run[conformance_index], holes,
+                                                  settings.confidence));
     if (entries[l].role != "found") continue;
-    const double p95 = differences[l][0].p95.quantile_y;
-    if (winner == entries.size() || p95 < differences[winner][0].p95.quantile_y ||
-        (p95 == differences[winner][0].p95.quantile_y &&
-         entries[l].objective_mm < entries[winner].objective_mm)) {
-      winner = l;
+    const double p95 = v->differences[l][0].p95.quantile_y;
+    const std::size_t w = v->winner;
+    if (w == entries.size() || p95 < v->differences[w][0].p95.quantile_y ||
+        (p95 == v->differences[w][0].p95.quantile_y &&
+         entries[l].objective_mm < entries[w].objective_mm)) {
+      v->winner = l;
     }
   }
+  return v;
+}
 
-  // 5. Reports.
-  const char* objective_name = LayoutObjectiveName(settings.objective);
-  const char* component_name = FrameErrorComponentName(settings.component);
-  std::ostringstream main_csv, holes_csv, search_csv, winner_csv;
-  {
-    CsvWriter csv(main_csv);
-    std::vector<std::string> header = {
-        "layout",        "role",   "k",      "objective", "error", "objective_mm",
-        "search_status", "winner", "metric", "unit",      "n"};
-    for (const char* name : {"mean", "p95", "p99", "holes_conformance_pct", "p95_diff"})
-      AddEstimateColumns(&header, name);
-    header.insert(header.end(), {"p95_diff_unpaired_ci_lo", "p95_diff_unpaired_ci_hi"});
-    AddEstimateColumns(&header, "holes_conformance_diff_pct");
-    header.insert(header.end(), {"reference_holes_mm", "u_flags"});
-    csv.Header(header);
-    const UncertaintySettings& unc = study.uncertainty;
-    for (std::size_t l = 0; l < entries.size(); ++l) {
-      const Entry& e = entries[l];
-      const RunStatistics& s = runs[l].result.statistics;
-      for (std::size_t m = 0; m < metrics; ++m) {
-        const Metric metric = settings.metrics[m];
-        const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
-        std::vector<std::string> flags;
-        csv.Text(e.name).Text(e.role).Integer(static_cast<std::int64_t>(e.holes.size()));
-        csv.Text(objective_name).Text(component_name).Number(e.objective_mm);
-        csv.Text(e.found ? e.found->status : "").Text(l == winner ? "true" : "false");
-        csv.Text(MetricName(metric)).Text(MetricUnit(metric)).Integer(stat.count());
-        if (stat.count() == 0) {
-          for (int k = 0; k < 3 * 4; ++k) csv.Empty();
-        } else {
-          WritePanelMeanAndQuantiles(csv, s, metric, unc, &flags);
-        }
-        WriteEstimate(csv, HolesConformancePct(s, unc.confidence), 0.0, unc,
-                      "holes_conformance_pct", &flags);
-        const QuantileDifference& d = differences[l][m].p95;
-        WriteEstimate(csv, DifferenceEstimate(d), 0.0, unc, "p95_diff", &flags);
-        csv.Number(d.unpaired_ci_lo).Number(d.unpaired_ci_hi);
-        WriteEstimate(csv, DifferenceEstimate(conformance[l].paired), 0.0, unc,
-                      "holes_conformance_diff_pct", &flags);
-        csv.Text(HoleList(e.holes));
-        WriteFlags(csv, flags);
-        csv.EndRow();
+// layout_optimisation.csv: a row per verified layout and metric.
+void WriteMainCsv(const Study& study, const Verification& v, std::ostream& out) {
+  const LayoutOptimisationSettings& settings = study.layout_optimisation;
+  const std::vector<Entry>& entries = v.search->entries;
+  CsvWriter csv(out);
+  std::vector<std::string> header = {
+      "layout",        "role",   "k",      "objective", "error", "objective_mm",
+      "search_status", "winner", "metric", "unit",      "n"};
+  for (const char* name : {"mean", "p95", "p99", "holes_conformance_pct", "p95_diff"})
+    AddEstimateColumns(&header, name);
+  header.insert(header.end(), {"p95_diff_unpaired_ci_lo", "p95_diff_unpaired_ci_hi"});
+  AddEstimateColumns(&header, "holes_conformance_diff_pct");
+  header.insert(header.end(), {"reference_holes_mm", "u_flags"});
+  csv.Header(header);
+  const UncertaintySettings& unc = study.uncertainty;
+  for (std::size_t l = 0; l < entries.size(); ++l) {
+    const Entry& e = entries[l];
+    const RunStatistics& s = v.runs[l].result.statistics;
+    for (std::size_t m = 0; m < settings.metrics.size(); ++m) {
+      const Metric metric = settings.metrics[m];
+      const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
+      std::vector<std::string> flags;
+      csv.Text(e.name).Text(e.role).Integer(static_cast<std::int64_t>(e.holes.size()));
+      csv.Text(LayoutObjectiveName(settings.objective))
+          .Text(FrameErrorComponentName(settings.component))
+          .Number(e.objective_mm);
+      csv.Text(e.found ? e.found->status : "").Text(l == v.winner ? "true" : "false");
+      csv.Text(MetricName(metric)).Text(MetricUnit(metric)).Integer(stat.count());
+      if (stat.count() == 0) {
+        for (int k = 0; k < 3 * 4; ++k) csv.Empty();
+      } else {
+        WritePanelMeanAndQuantiles(csv, s, metric, unc, &flags);
       }
+      WriteEstimate(csv, HolesConformancePct(s, unc.confidence), 0.0, unc,
+                    "holes_conformance_pct", &flags);
+      const QuantileDifference& d = v.differences[l][m].p95;
+      WriteEstimate(csv, DifferenceEstimate(d), 0.0, unc, "p95_diff", &flags);
+      csv.Number(d.unpaired_ci_lo).Number(d.unpaired_ci_hi);
+      WriteEstimate(csv, DifferenceEstimate(v.conformance[l].paired), 0.0, unc,
+                    "holes_conformance_diff_pct", &flags);
+      csv.Text(HoleList(e.holes));
+      WriteFlags(csv, flags);
+      csv.EndRow();
     }
   }
-  {
-    // Every reference hole of every verified layout, with its surface
-    // coordinates where the search placed it.
-    CsvWriter csv(holes_csv);
-    csv.Header({"layout", "hole_id", "zone", "u_mm", "v_mm", "x_mm", "y_mm", "z_mm", "normal_x",
-                "normal_y", "normal_z"});
-    for (const Entry& e : entries) {
-      for (std::size_t i = 0; i < e.holes.size(); ++i) {
-        const ReferenceHole& h = e.holes[i];
-        csv.Text(e.name).Text(h.id);
-        const bool uv = e.found && i < e.found->uv_mm.size();
-        if (uv) {
-          csv.Text(e.found->zones[i]).Number(e.found->uv_mm[i].x()).Number(e.found->uv_mm[i].y());
-        } else if (study.workpiece_surface && !settings.discrete) {
-          const Vec2 c = study.workpiece_surface->Coordinates(h.position_mm);
-          csv.Empty().Number(c.x()).Number(c.y());
-        } else {
-          csv.Empty().Empty().Empty();
-        }
-        csv.Number(h.position_mm.x()).Number(h.position_mm.y()).Number(h.position_mm.z());
-        csv.Number(h.normal.x()).Number(h.normal.y()).Number(h.normal.z());
-        csv.EndRow();
+}
+
+// layout_optimisation_holes.csv: every reference hole of every verified
+// layout, with its surface coordinates where the search placed it.
+void WriteVerifiedHolesCsv(const Study& study, const std::vector<Entry>& entries,
+                           std::ostream& out) {
+  CsvWriter csv(out);
+  csv.Header({"layout", "hole_id", "zone", "u_mm", "v_mm", "x_mm", "y_mm", "z_mm", "normal_x",
+              "normal_y", "normal_z"});
+  for (const Entry& e : entries) {
+    for (std::size_t i = 0; i < e.holes.size(); ++i) {
+      const ReferenceHole& h = e.holes[i];
+      csv.Text(e.name).Text(h.id);
+      const bool uv = e.found && i < e.found->uv_mm.size();
+      if (uv) {
+        csv.Text(e.found->zones[i]).Number(e.found->uv_mm[i].x()).Number(e.found->uv_mm[i].y());
+      } else if (study.workpiece_surface && !study.layout_optimisation.discrete) {
+        const Vec2 c = study.workpiece_surface->Coordinates(h.position_mm);
+        csv.Empty().Number(c.x()).Number(c.y());
+      } else {
+        csv.Empty().Empty().Empty();
       }
+      csv.Number(h.position_mm.x()).Number(h.position_mm.y()).Number(h.position_mm.z());
+      csv.Number(h.normal.x()).Number(h.normal.y()).Number(h.normal.z());
+      csv.EndRow();
     }
   }
-  {
-    // Every distinct layout the search ended on, verified or not.
-    CsvWriter csv(search_csv);
-    csv.Header({"k", "rank", "start", "objective_mm", "status", "converged", "feasible",
-                "max_violation_mm", "verified_as", "reference_holes_mm"});
-    for (const SearchOutcome& s : searches) {
-      for (std::size_t i = 0; i < s.layouts.size(); ++i) {
-        const FoundLayout& f = s.layouts[i];
-        std::string verified;
-        for (const Entry& e : entries) verified = e.found == &f ? e.name : verified;
-        csv.Integer(f.k).Integer(static_cast<std::int64_t>(i + 1)).Integer(f.start);
-        csv.Number(f.objective_mm).Text(f.status).Text(f.converged ? "true" : "false");
-        csv.Text(f.feasible ? "true" : "false").Number(f.max_violation_mm).Text(verified);
-        csv.Text(HoleList(f.holes)).EndRow();
-      }
+}
+
+// layout_search.csv: every distinct layout the search ended on, verified or
+// not.
+void WriteSearchCsv(const LayoutSearchResults& r, std::ostream& out) {
+  CsvWriter csv(out);
+  csv.Header({"k", "rank", "start", "objective_mm", "status", "converged", "feasible",
+              "max_violation_mm", "verified_as", "reference_holes_mm"});
+  for (const SearchOutcome& s : r.searches) {
+    for (std::size_t i = 0; i < s.layouts.size(); ++i) {
+      const FoundLayout& f = s.layouts[i];
+      std::string verified;
+      for (const Entry& e : r.entries) verified = e.found == &f ? e.name : verified;
+      csv.Integer(f.k).Integer(static_cast<std::int64_t>(i + 1)).Integer(f.start);
+      csv.Number(f.objective_mm).Text(f.status).Text(f.converged ? "true" : "false");
+      csv.Text(f.feasible ? "true" : "false").Number(f.max_violation_mm).Text(verified);
+      csv.Text(HoleList(f.holes)).EndRow();
     }
   }
-  const Entry& best = entries[winner];
-  {
-    CsvWriter csv(winner_csv);
-    WriteLayoutHolesHeader(csv, settings.metrics);
-    WriteLayoutHolesRows(csv, study, best.name, best.holes, runs[winner].result, settings.metrics);
-  }
+}
+
+// best_layout.yaml: the winner as a workpiece fragment, saying where it
+// came from.
+std::string WinnerYaml(const Study& study, const Verification& v) {
+  const LayoutOptimisationSettings& settings = study.layout_optimisation;
+  const std::vector<Entry>& entries = v.search->entries;
+  const Entry& best = entries[v.winner];
   const Metric first = settings.metrics.front();
-  const LayoutDifference& wd = differences[winner][0];
+  const LayoutDifference& wd = v.differences[v.winner][0];
   std::ostringstream comments;
   comments << "# Reference-hole layout '" << best.name << "' found by posebudget (study '"
            << study.name << "', type layout_optimisation, seed " << study.seed << ").\n"
-           << "# First-order objective (" << objective_name << ", " << component_name
+           << "# First-order objective (" << LayoutObjectiveName(settings.objective) << ", "
+           << FrameErrorComponentName(settings.component)
            << " frame-error): " << FormatNumber(best.objective_mm) << " mm; workpiece layout "
            << FormatNumber(entries[0].objective_mm) << " mm.\n"
            << "# Monte Carlo (" << study.samples << " samples): panel p95 of " << MetricName(first)
@@ -315,50 +364,138 @@ StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOption
            << ", paired difference to the workpiece layout " << FormatNumber(wd.p95.estimate)
            << " [" << FormatNumber(wd.p95.ci_lo) << ", " << FormatNumber(wd.p95.ci_hi) << "].\n"
            << "# Paste into the workpiece piece in place of its reference_holes.\n";
-  const std::string best_yaml = BestLayoutYaml(best.holes, comments.str());
+  return BestLayoutYaml(best.holes, comments.str());
+}
 
-  ReportWriter writer(study, options.output_directory, options.write_html);
-  writer.Open("layout_optimisation.csv") << main_csv.str();
-  writer.Open("layout_optimisation_holes.csv") << holes_csv.str();
-  writer.Open("layout_search.csv") << search_csv.str();
-  writer.Open("best_layout_holes.csv") << winner_csv.str();
-  writer.Open("best_layout.yaml") << best_yaml;
-  writer.WriteRunReports(runs[0].result.statistics);
-  writer.Commit(progress.Total(), &runs[0].result.statistics);
-  outcome.directory = writer.directory();
-  outcome.reports = writer.names();
+void WriteLayoutOptimisationReports(const Study& study, const Verification& v,
+                                    ReportWriter& writer) {
+  const std::vector<Entry>& entries = v.search->entries;
+  WriteMainCsv(study, v, writer.Open("layout_optimisation.csv"));
+  WriteVerifiedHolesCsv(study, entries, writer.Open("layout_optimisation_holes.csv"));
+  WriteSearchCsv(*v.search, writer.Open("layout_search.csv"));
+  {
+    CsvWriter csv(writer.Open("best_layout_holes.csv"));
+    WriteLayoutHolesHeader(csv, study.layout_optimisation.metrics);
+    WriteLayoutHolesRows(csv, study, entries[v.winner].name, entries[v.winner].holes,
+                         v.runs[v.winner].result, study.layout_optimisation.metrics);
+  }
+  writer.Open("best_layout.yaml") << WinnerYaml(study, v);
+  // The usual reports are those of the workpiece's own layout.
+  writer.WriteRunReports(v.runs[0].result.statistics);
+}
 
-  summary << "search: " << evaluations << " layouts evaluated in " << FormatFixed(search_seconds, 3)
-          << " s (" << FormatFixed(search_seconds > 0 ? evaluations / search_seconds : 0.0, 0)
-          << " layouts/s), objective " << objective_name << " of the " << component_name
-          << " frame error\n";
+// " (+0.0012 [-0.0003, 0.0027])": a difference and its interval.
+template <typename Difference>
+std::string Interval(const Difference& d, int decimals) {
+  return " (" + std::string(d.estimate >= 0 ? "+" : "") + FormatFixed(d.estimate, decimals) +
+         " [" + FormatFixed(d.ci_lo, decimals) + ", " + FormatFixed(d.ci_hi, decimals) + "])";
+}
+
+// The terminal: the search, then each verified layout. The winner is the
+// best of the found layouts; when a verified layout of the workpiece or the
+// user has a lower Monte Carlo p95, the summary says so instead of calling
+// the found one best.
+std::string LayoutOptimisationSummary(const Study& study, const Verification& v) {
+  const LayoutOptimisationSettings& settings = study.layout_optimisation;
+  const LayoutSearchResults& r = *v.search;
+  const std::vector<Entry>& entries = r.entries;
+  const char* objective_name = LayoutObjectiveName(settings.objective);
+  std::ostringstream summary;
+  summary << "search: " << r.evaluations << " layouts evaluated in " << FormatFixed(r.seconds, 3)
+          << " s (" << FormatFixed(r.seconds > 0 ? r.evaluations / r.seconds : 0.0, 0)
+          << " layouts/s), objective " << objective_name << " of the "
+          << FrameErrorComponentName(settings.component) << " frame error\n";
   if (settings.target_mm) {
     summary << "smallest k meeting " << FormatNumber(*settings.target_mm)
-            << " mm: " << (target_met ? std::to_string(chosen_k) : std::string("none")) << "\n";
+            << " mm: " << (r.target_met ? std::to_string(r.chosen_k) : std::string("none"))
+            << "\n";
   }
-  summary << warnings.str();
-  summary << progress.done() << " samples simulated (" << study.samples << " per layout)\n";
+  summary << r.warnings;
+  summary << static_cast<std::int64_t>(entries.size()) * study.samples << " samples simulated ("
+          << study.samples << " per layout)\n";
+  const Metric first = settings.metrics.front();
   summary << "objective (mm) and panel p95 of " << MetricName(first) << " (" << MetricUnit(first)
           << "), paired difference to the workpiece layout; holes conformance (%):\n";
+  std::size_t lowest = v.winner;  // the verified layout of the lowest p95
   for (std::size_t l = 0; l < entries.size(); ++l) {
-    const LayoutDifference& d = differences[l][0];
-    summary << "  " << entries[l].name << (l == winner ? " (best)" : "") << ": "
+    const LayoutDifference& d = v.differences[l][0];
+    if (d.p95.quantile_y < v.differences[lowest][0].p95.quantile_y) lowest = l;
+    summary << "  " << entries[l].name << (l == v.winner ? " (best found)" : "") << ": "
             << FormatFixed(entries[l].objective_mm, 5) << ", " << FormatFixed(d.p95.quantile_y, 4);
-    if (l > 0) {
-      summary << " (" << (d.p95.estimate >= 0 ? "+" : "") << FormatFixed(d.p95.estimate, 4) << " ["
-              << FormatFixed(d.p95.ci_lo, 4) << ", " << FormatFixed(d.p95.ci_hi, 4) << "])";
-    }
-    summary << "; " << FormatFixed(conformance[l].mean_y, 2);
-    if (l > 0) {
-      const DifferenceInterval& c = conformance[l].paired;
-      summary << " (" << (c.estimate >= 0 ? "+" : "") << FormatFixed(c.estimate, 2) << " ["
-              << FormatFixed(c.ci_lo, 2) << ", " << FormatFixed(c.ci_hi, 2) << "])";
-    }
+    if (l > 0) summary << Interval(d.p95, 4);
+    summary << "; " << FormatFixed(v.conformance[l].mean_y, 2);
+    if (l > 0) summary << Interval(v.conformance[l].paired, 2);
     summary << "\n";
   }
-  summary << "best layout: " << best.name << ": " << HoleList(best.holes) << "\n";
-  outcome.summary = summary.str();
-  return outcome;
+  const Entry& best = entries[v.winner];
+  summary << "best found layout: " << best.name << ": " << HoleList(best.holes) << "\n";
+  if (lowest != v.winner) {
+    const Metric first_metric = settings.metrics.front();
+    summary << "note: the " << entries[lowest].role << " layout '" << entries[lowest].name
+            << "' (" << entries[lowest].holes.size() << " holes) beats every found layout in the "
+            << "Monte Carlo: panel p95 "
+            << FormatFixed(v.differences[lowest][0].p95.quantile_y, 4) << " against "
+            << FormatFixed(v.differences[v.winner][0].p95.quantile_y, 4) << " "
+            << MetricUnit(first_metric) << " for " << best.name << "\n";
+  }
+  return summary.str();
+}
+
+// Precision: a panel figure of every verified layout, or the widest paired
+// difference to the workpiece's layout.
+TargetFigure VerificationFigure(const Study& study, const Verification& v,
+                                const PrecisionTarget& t) {
+  const std::vector<Entry>& entries = v.search->entries;
+  if (t.IsPanelFigure()) {
+    std::vector<std::pair<std::string, const RunStatistics*>> runs;
+    for (std::size_t l = 0; l < entries.size(); ++l)
+      runs.emplace_back("layout " + entries[l].name, &v.runs[l].result.statistics);
+    return PanelTargetFigure(runs, t, study.uncertainty.confidence);
+  }
+  const std::vector<Metric>& metrics = study.layout_optimisation.metrics;
+  const std::size_t m = static_cast<std::size_t>(
+      std::find(metrics.begin(), metrics.end(), *t.metric) - metrics.begin());
+  std::vector<TargetFigure> figures;
+  for (std::size_t l = 1; l < entries.size(); ++l) {
+    const LayoutDifference& d = v.differences[l][m];
+    const Estimate e = t.statistic == "p95_difference" ? DifferenceEstimate(d.p95)
+                                                       : DifferenceEstimate(d.mean.paired);
+    figures.push_back({e, "layout " + entries[l].name});
+  }
+  return WidestInterval(figures);
+}
+
+StudyAnalysis AnalyseVerification(const Study& study,
+                                  std::shared_ptr<const LayoutSearchResults> search,
+                                  StudyProgress& progress) {
+  const std::shared_ptr<const Verification> v = VerifyLayouts(study, std::move(search), progress);
+  StudyAnalysis analysis;
+  analysis.state = v;
+  analysis.manifest_statistics = &v->runs[0].result.statistics;
+  analysis.write = [&study, v](ReportWriter& writer) {
+    WriteLayoutOptimisationReports(study, *v, writer);
+  };
+  analysis.figure = [&study, v](const PrecisionTarget& t) {
+    return VerificationFigure(study, *v, t);
+  };
+  PrecisionTarget headline;
+  headline.metric = study.layout_optimisation.metrics.front();
+  headline.statistic = "p95_difference";
+  analysis.headline = {headline};
+  analysis.summary = LayoutOptimisationSummary(study, *v);
+  return analysis;
+}
+
+}  // namespace
+
+StudyOutcome RunLayoutOptimisationStudy(const Study& study, const StudyRunOptions& options) {
+  // The search does not depend on the samples: the first round's serves
+  // every round, which verifies its layouts at the round's samples.
+  std::shared_ptr<const LayoutSearchResults> search;
+  return RunInRounds(study, options, [&search](const Study& round, StudyProgress& progress) {
+    if (!search) search = SearchLayouts(round, progress);
+    return AnalyseVerification(round, search, progress);
+  });
 }
 
 std::vector<MemoryPart> LayoutOptimisationMemory(const Study& study, const MemoryContext& c) {

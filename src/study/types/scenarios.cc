@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "io/number_format.h"
 #include "study/reports/reports.h"
+#include "study/run/study_analysis.h"
 
 namespace posebudget {
 namespace {
@@ -158,11 +161,16 @@ ScenarioComparison CompareScenario(const VariantResult& reference, const Variant
 // held, so memory does not grow with the number of scenarios.
 class ScenarioTables {
  public:
-  ScenarioTables(const Study& study, StudyProgress& progress)
+  // `followed`: the precision targets (or headline figures) whose widest
+  // interval over the scenarios Figure() gives.
+  ScenarioTables(const Study& study, std::vector<PrecisionTarget> followed,
+                 StudyProgress& progress)
       : study_(study),
         settings_(study.scenarios),
         holes_(static_cast<int>(study.cell.workpiece.drill_holes.size())),
         progress_(progress),
+        followed_(std::move(followed)),
+        figures_(followed_.size()),
         scenarios_(scenarios_csv_),
         hole_rows_(holes_csv_) {
     WriteHeaders();
@@ -173,20 +181,27 @@ class ScenarioTables {
   std::string scenarios_csv() const { return scenarios_csv_.str(); }
   std::string holes_csv() const { return holes_csv_.str(); }
   std::string summary_lines() const { return summary_.str(); }
+  // The widest interval of a followed target over the scenarios: a panel
+  // figure of each scenario, or the p95 difference of each to the first.
+  TargetFigure Figure(const PrecisionTarget& target) const;
 
  private:
+  void Follow(std::size_t s, const RunStatistics& st,
+              const std::vector<std::optional<QuantileDifference>>& p95);
   void WriteHeaders();
   void WriteMetricRow(std::size_t s, std::size_t m, const VariantResult& reference,
                       const VariantResult& run, const ScenarioComparison& c,
-                      std::vector<QuantileDifference>* first_p95);
+                      std::optional<QuantileDifference>* p95);
   void WriteHoleRows(std::size_t s, const RunStatistics& st);
   void WriteSummaryLine(std::size_t s, const RunStatistics& st, const ScenarioComparison& c,
-                        const std::vector<QuantileDifference>& first_p95);
+                        const std::vector<std::optional<QuantileDifference>>& p95);
 
   const Study& study_;
   const ScenarioSettings& settings_;
   const int holes_;
   StudyProgress& progress_;
+  const std::vector<PrecisionTarget> followed_;
+  std::vector<std::vector<TargetFigure>> figures_;  // [followed target][scenario]
   std::ostringstream scenarios_csv_, holes_csv_, summary_;
   CsvWriter scenarios_, hole_rows_;
 };
@@ -219,17 +234,43 @@ void ScenarioTables::Add(std::size_t s, const VariantResult& reference, const Va
   const std::size_t metrics = settings_.metrics.size();
   const ScenarioComparison c =
       CompareScenario(reference, run, holes_, settings_.confidence, metrics, metrics + 1);
-  std::vector<QuantileDifference> first_p95;
-  for (std::size_t m = 0; m < metrics; ++m) {
-    WriteMetricRow(s, m, reference, run, c, &first_p95);
-  }
+  // The p95 difference of each metric to the reference (none: not
+  // comparable, no hole drilled in one of them).
+  std::vector<std::optional<QuantileDifference>> p95(metrics);
+  for (std::size_t m = 0; m < metrics; ++m) WriteMetricRow(s, m, reference, run, c, &p95[m]);
   WriteHoleRows(s, run.statistics);
-  WriteSummaryLine(s, run.statistics, c, first_p95);
+  WriteSummaryLine(s, run.statistics, c, p95);
+  Follow(s, run.statistics, p95);
+}
+
+void ScenarioTables::Follow(std::size_t s, const RunStatistics& st,
+                            const std::vector<std::optional<QuantileDifference>>& p95) {
+  const std::string item = "scenario " + settings_.variants[s].name;
+  for (std::size_t t = 0; t < followed_.size(); ++t) {
+    const PrecisionTarget& target = followed_[t];
+    if (target.IsPanelFigure()) {
+      figures_[t].push_back({EvaluateTarget(st, target, study_.uncertainty.confidence), item});
+      continue;
+    }
+    if (s == 0) continue;  // p95_difference: the reference against itself is exactly 0
+    const auto m = std::find(settings_.metrics.begin(), settings_.metrics.end(), *target.metric) -
+                   settings_.metrics.begin();
+    const std::optional<QuantileDifference>& d = p95[static_cast<std::size_t>(m)];
+    // Not comparable: no interval, so the target cannot be met.
+    figures_[t].push_back({d ? DifferenceEstimate(*d) : Estimate{}, item});
+  }
+}
+
+TargetFigure ScenarioTables::Figure(const PrecisionTarget& target) const {
+  for (std::size_t t = 0; t < followed_.size(); ++t) {
+    if (followed_[t].Label() == target.Label()) return WidestInterval(figures_[t]);
+  }
+  throw std::logic_error("scenarios: a precision figure the study did not follow");
 }
 
 void ScenarioTables::WriteMetricRow(std::size_t s, std::size_t m, const VariantResult& reference,
                                     const VariantResult& run, const ScenarioComparison& c,
-                                    std::vector<QuantileDifference>* first_p95) {
+                                    std::optional<QuantileDifference>* p95) {
   CsvWriter& csv = scenarios_;
   const UncertaintySettings& unc = study_.uncertainty;
   const RunStatistics& st = run.statistics;
@@ -277,7 +318,7 @@ void ScenarioTables::WriteMetricRow(std::size_t s, std::size_t m, const VariantR
                                   holes_, /*with_unpaired=*/false, progress_.interrupt());
     progress_.ThrowIfInterrupted();
   }
-  if (comparable && first_p95->empty()) first_p95->push_back(d[0]);
+  if (comparable) *p95 = d[0];
   for (std::size_t q = 0; q < d.size(); ++q) {
     if (comparable) {
       WriteEstimate(csv, DifferenceEstimate(d[q]), 0.0, unc, q == 0 ? "p95_diff" : "p99_diff",
@@ -325,7 +366,9 @@ void ScenarioTables::WriteHoleRows(std::size_t s, const RunStatistics& st) {
 
 void ScenarioTables::WriteSummaryLine(std::size_t s, const RunStatistics& st,
                                       const ScenarioComparison& c,
-                                      const std::vector<QuantileDifference>& first_p95) {
+                                      const std::vector<std::optional<QuantileDifference>>& p95) {
+  // The paired p95 difference quoted: the first metric's that is comparable.
+  const auto first_p95 = std::find_if(p95.begin(), p95.end(), [](const auto& d) { return d; });
   std::ostringstream& summary = summary_;
   const HoleCounts counts = st.PanelCounts();
   const double iterations =
@@ -343,8 +386,8 @@ void ScenarioTables::WriteSummaryLine(std::size_t s, const RunStatistics& st,
   const MetricStatistics& stat = st.Panel(Stage::kCompensated, first);
   if (stat.count() > 0) {
     summary << ", p95 " << FormatFixed(stat.Quantile(0.95), 4);
-    if (s > 0 && !first_p95.empty()) {
-      const QuantileDifference& d = first_p95[0];
+    if (s > 0 && first_p95 != p95.end()) {
+      const QuantileDifference& d = **first_p95;
       summary << " (" << Signed(d.estimate, 4) << " [" << FormatFixed(d.ci_lo, 4) << ", "
               << FormatFixed(d.ci_hi, 4) << "])";
     }
@@ -354,44 +397,73 @@ void ScenarioTables::WriteSummaryLine(std::size_t s, const RunStatistics& st,
 
 }  // namespace
 
-StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options) {
-  const ScenarioSettings& settings = study.scenarios;
-  StudyProgress progress(options, ScenarioSamples(study));
-  ScenarioTables tables(study, progress);
-  // Scenario by scenario, each read and run when its turn comes (throws if
-  // interrupted); the reference's run is kept for every comparison and for
-  // the usual reports, every other one is dropped once its rows are written.
+namespace {
+
+// What convergence.csv follows without targets: the p95 difference of the
+// first metric to the reference, or its p95 when there is one scenario.
+std::vector<PrecisionTarget> ScenarioHeadline(const Study& study) {
+  PrecisionTarget headline;
+  headline.metric = study.scenarios.metrics.front();
+  headline.statistic = study.scenarios.variants.size() > 1 ? "p95_difference" : "p95";
+  return {headline};
+}
+
+// The reference's run (the usual reports) and the tables of every scenario.
+struct ScenarioResults {
   std::optional<VariantResult> reference;
+  std::optional<ScenarioTables> tables;
+};
+
+// Scenario by scenario, each read and run when its turn comes (throws if
+// interrupted); the reference's run is kept for every comparison and for
+// the usual reports, every other one is dropped once its rows are written.
+std::shared_ptr<ScenarioResults> ComputeScenarios(const Study& study, StudyProgress& progress) {
+  const ScenarioSettings& settings = study.scenarios;
+  auto r = std::make_shared<ScenarioResults>();
+  r->tables.emplace(study,
+                    study.precision.enabled() ? study.precision.targets : ScenarioHeadline(study),
+                    progress);
   for (std::size_t s = 0; s < settings.variants.size(); ++s) {
     const Study variant = ReadScenarioStudy(study, s);
     VariantResult result = RunStudyVariant(variant, study.samples,
                                            ScenarioValues(settings.metrics, variant), progress);
-    if (s == 0) reference.emplace(std::move(result));
-    tables.Add(s, *reference, s == 0 ? *reference : result);
+    if (s == 0) r->reference.emplace(std::move(result));
+    r->tables->Add(s, *r->reference, s == 0 ? *r->reference : result);
   }
-  StudyOutcome outcome;
-  outcome.samples_done = progress.done();
-  outcome.samples_total = progress.total();
+  return r;
+}
 
-  ReportWriter writer(study, options.output_directory, options.write_html);
-  writer.Open("scenarios.csv") << tables.scenarios_csv();
-  writer.Open("scenario_holes.csv") << tables.holes_csv();
-  // The usual reports are those of the first (reference) scenario.
-  writer.WriteRunReports(reference->statistics);
-  writer.Commit(progress.Total(), &reference->statistics);
-  outcome.directory = writer.directory();
-  outcome.reports = writer.names();
-
+std::string ScenarioSummary(const Study& study, const ScenarioResults& r) {
+  const ScenarioSettings& settings = study.scenarios;
   std::ostringstream summary;
-  summary << progress.done() << " samples simulated (" << study.samples << " per scenario)\n";
+  summary << static_cast<std::int64_t>(settings.variants.size()) * study.samples
+          << " samples simulated (" << study.samples << " per scenario)\n";
   const Metric first = settings.metrics.front();
   summary << "holes within every limit, mean corrections per hole, panel p95 of "
           << MetricName(first) << " (" << MetricUnit(first) << "); paired differences to '"
           << settings.variants[0].name << "' with " << FormatNumber(100 * settings.confidence)
           << " % intervals:\n"
-          << tables.summary_lines();
-  outcome.summary = summary.str();
-  return outcome;
+          << r.tables->summary_lines();
+  return summary.str();
+}
+
+}  // namespace
+
+StudyAnalysis AnalyseScenarioStudy(const Study& study, StudyProgress& progress) {
+  const std::shared_ptr<const ScenarioResults> r = ComputeScenarios(study, progress);
+  StudyAnalysis analysis;
+  analysis.state = r;
+  analysis.manifest_statistics = &r->reference->statistics;
+  analysis.write = [r](ReportWriter& writer) {
+    writer.Open("scenarios.csv") << r->tables->scenarios_csv();
+    writer.Open("scenario_holes.csv") << r->tables->holes_csv();
+    // The usual reports are those of the first (reference) scenario.
+    writer.WriteRunReports(r->reference->statistics);
+  };
+  analysis.figure = [r](const PrecisionTarget& t) { return r->tables->Figure(t); };
+  analysis.headline = ScenarioHeadline(study);
+  analysis.summary = ScenarioSummary(study, *r);
+  return analysis;
 }
 
 std::vector<MemoryPart> ScenarioMemory(const Study& study, const MemoryContext& c) {

@@ -14,6 +14,7 @@
 
 #include "study/run/memory_estimate.h"
 
+#include "study/run/study_analysis.h"
 #include "study/run/variant_runs.h"
 
 namespace posebudget {
@@ -31,7 +32,9 @@ Study ReadScenarioStudy(const Study& study, std::size_t index);
 void CheckScenarios(Study* study, const std::function<void(const std::string&)>& phase);
 
 std::int64_t ScenarioSamples(const Study& study);
-StudyOutcome RunScenarioStudy(const Study& study, const StudyRunOptions& options);
+// Runs every scenario at the study's samples (a round of study.precision):
+// scenarios.csv, scenario_holes.csv and the reference's usual reports.
+StudyAnalysis AnalyseScenarioStudy(const Study& study, StudyProgress& progress);
 
 // What the study holds beyond its running statistics (StudyTypeEntry::memory).
 std::vector<MemoryPart> ScenarioMemory(const Study& study, const MemoryContext& c);
