@@ -8,6 +8,11 @@ target_compile_definitions(posebudget_test_support PUBLIC
   POSEBUDGET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(posebudget_test_support PUBLIC posebudget_core GTest::gtest)
 
+# Closed-form and oracle checks that need many samples (tens of seconds in
+# Release, minutes under the sanitizers): gtest patterns, ':'-separated.
+set(POSEBUDGET_STATISTICAL_TESTS
+    "LayoutStudy.PairedIntervalsAreMuchNarrowerThanUnpaired:LayoutStudy.MonteCarloFrameErrorMatchesTheClosedForm:WorkpieceFrameStatistics.StandardDeviationMatchesTheLinearisedBestFit:BudgetStudy.LinearTwoSourceModelMatchesTheAnalyticIndices:CostAllocationStudy.CostMeetsTheClosedFormOptimumWithinItsU:CostAllocationStudy.ReciprocalCostsMeetTheLagrangeClosedForm:SweepStudy.AllocationBracketsTheCrossingWithItsUncertainty")
+
 # One test binary per stage: tests/<stage>/*_test.cc becomes <stage>_tests.
 function(posebudget_test stage)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
@@ -22,10 +27,13 @@ function(posebudget_test stage)
   add_dependencies(${stage}_tests posebudget)
   # Statistical-coverage suites (*Coverage*) check intervals over hundreds
   # of seeded runs: label "coverage", or "long" for their Long* tests (over
-  # ~20 s in Release). One label each: gtest_discover_tests flattens a list
-  # of labels into further property names. The sanitizer pass leaves them out: they exercise no
-  # code the other suites do not, only many more draws.
-  gtest_discover_tests(${stage}_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "-*Coverage*.*"
+  # ~20 s in Release). The closed-form checks in POSEBUDGET_STATISTICAL_TESTS
+  # run many samples of code the other tests cover: label "statistical". One
+  # label each: gtest_discover_tests flattens a list of labels into further
+  # property names. The sanitizer pass leaves all of these out: they exercise
+  # no code the other suites do not, only many more draws.
+  gtest_discover_tests(${stage}_tests DISCOVERY_MODE PRE_TEST
+                       TEST_FILTER "-*Coverage*.*:${POSEBUDGET_STATISTICAL_TESTS}"
                        PROPERTIES LABELS ${stage} TIMEOUT 300)
   if(NOT POSEBUDGET_SANITIZE)
     gtest_discover_tests(${stage}_tests DISCOVERY_MODE PRE_TEST
@@ -33,6 +41,9 @@ function(posebudget_test stage)
                          PROPERTIES LABELS coverage TIMEOUT 300)
     gtest_discover_tests(${stage}_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "*Coverage*.Long*"
                          PROPERTIES LABELS long TIMEOUT 600)
+    gtest_discover_tests(${stage}_tests DISCOVERY_MODE PRE_TEST
+                         TEST_FILTER "${POSEBUDGET_STATISTICAL_TESTS}"
+                         PROPERTIES LABELS statistical TIMEOUT 300)
   endif()
 endfunction()
 

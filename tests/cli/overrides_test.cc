@@ -26,6 +26,10 @@ class OverridesTest : public ::testing::Test {
   // study.seed set in the file when given.
   fs::path StudyWithValues(const std::string& name, int samples, const std::string& seed) {
     std::string text = testing::ShippedStudyText(name);
+    // The allocation's fresh run has its own count (8000): kept small, and
+    // the same in both files, as --samples does not set it.
+    text = std::regex_replace(text, std::regex(R"(verification_samples: \d+)"),
+                              "verification_samples: 12");
     if (samples > 0) {
       text = std::regex_replace(text, std::regex(R"((\s)samples: \d+)"),
                                 "$1samples: " + std::to_string(samples));
