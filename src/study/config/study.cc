@@ -533,42 +533,44 @@ void CheckReachability(const Study& study, const InverseKinematics& ik, const Co
 
 }  // namespace
 
-Study ReadStudy(const StudyTree& source) {
-  Study study;
-  study.file = source.path;
-  study.source = source;
-  const std::string& path = source.path;
-  const ConfigReader top(source.tree, "", &study.resolved);
+namespace {
 
+// The study section: name, type, samples, precision, seed.
+void ReadStudySection(const ConfigReader& top, Study* study) {
   top.ReadMap("study", [&](const ConfigReader& s) {
-    study.name = s.String("name");
-    study.description = s.String("description", "");
+    study->name = s.String("name");
+    study->description = s.String("description", "");
     const StudyTypeEntry& type = *FindStudyType(s.Choice("type", StudyTypeNames(), "monte_carlo"));
-    study.type = type.type;
-    study.samples = s.Integer("samples", 10000, IntegerAtLeast(1));
-    if (study.samples < type.min_samples) {
+    study->type = type.type;
+    study->samples = s.Integer("samples", 10000, IntegerAtLeast(1));
+    if (study->samples < type.min_samples) {
       s.Fail("samples", std::string("a ") + type.name + " study needs at least " +
                             std::to_string(type.min_samples) + " samples");
     }
     const ConfigNode* spec = top.Node("spec");
     s.ReadOptionalMap("precision", [&](const ConfigReader& p) {
-      study.precision = ReadPrecision(p, type, study.samples, spec && spec->Find("rotation_deg"));
+      study->precision = ReadPrecision(p, type, study->samples, spec && spec->Find("rotation_deg"));
     });
-    study.seed = s.Unsigned64("seed", 1);
-    const std::string problem = ReportFolderNameProblem(study.name);
+    study->seed = s.Unsigned64("seed", 1);
+    const std::string problem = ReportFolderNameProblem(study->name);
     if (!problem.empty()) s.Fail("name", problem + " (the name is the report folder's)");
   });
+}
 
+// The pieces: robot, tracker, end effector, workpiece, cell and errors,
+// each a file of its own (or inline), recorded in study->resolved. Returns
+// the robot's inverse kinematics, which the cell's plan is checked with.
+InverseKinematics ReadPieces(const ConfigReader& top, Study* study) {
   auto piece = [&](const char* key, const std::function<void(const ConfigReader&)>& read) {
-    ConfigNode& resolved = study.resolved.Set(key, ConfigNode::Map());
+    ConfigNode& resolved = study->resolved.Set(key, ConfigNode::Map());
     const ConfigReader reader(*top.Node(key), key, &resolved);
     read(reader);
     reader.Finish();
   };
   RobotPreset robot;
   piece("robot", [&](const ConfigReader& r) { robot = ReadRobotPreset(r); });
-  study.cell.robot = robot.model;
-  study.cell.robot_home = robot.home;
+  study->cell.robot = robot.model;
+  study->cell.robot_home = robot.home;
   std::string why;
   const std::optional<InverseKinematics> ik = InverseKinematics::ForModel(robot.model, &why);
   if (!ik) {
@@ -578,79 +580,74 @@ Study ReadStudy(const StudyTree& source) {
   TrackerClass tracker;
   piece("tracker", [&](const ConfigReader& r) { tracker = ReadTrackerClass(r); });
   piece("end_effector",
-        [&](const ConfigReader& r) { study.cell.end_effector = ReadEndEffector(r); });
+        [&](const ConfigReader& r) { study->cell.end_effector = ReadEndEffector(r); });
   piece("workpiece", [&](const ConfigReader& r) {
-    study.cell.workpiece = ReadWorkpiece(r);
-    study.workpiece_surface = ReadWorkpieceSurface(r, study.cell.workpiece);
+    study->cell.workpiece = ReadWorkpiece(r);
+    study->workpiece_surface = ReadWorkpieceSurface(r, study->cell.workpiece);
   });
   piece("cell", [&](const ConfigReader& r) {
-    ReadCellLayout(r, &study.cell);
-    CheckPlanAgainstEndEffector(r, study.cell);
+    ReadCellLayout(r, &study->cell);
+    CheckPlanAgainstEndEffector(r, study->cell);
     std::string error;
-    PlanMoves(study.cell, *ik, &error);
+    PlanMoves(study->cell, *ik, &error);
     if (!error.empty()) r.Fail("calibration", error);
   });
   piece("errors", [&](const ConfigReader& r) {
-    study.errors = ReadErrorModel(r, &study.sources);
-    const double in_situ = study.errors.tracker.in_situ_sigma_mm;
-    study.errors.tracker = tracker.noise;
-    study.errors.tracker.in_situ_sigma_mm = in_situ;
+    study->errors = ReadErrorModel(r, &study->sources);
+    const double in_situ = study->errors.tracker.in_situ_sigma_mm;
+    study->errors.tracker = tracker.noise;
+    study->errors.tracker.in_situ_sigma_mm = in_situ;
   });
+  return *ik;
+}
 
-  // Optional sections: absent means every default, still recorded.
-  auto section = [&](const std::string& key, const std::function<void(const ConfigReader&)>& read) {
-    if (top.ReadOptionalMap(key, read)) return;
-    const ConfigNode empty = ConfigNode::Map();
-    const ConfigReader defaults(empty, key, &study.resolved.Set(key, ConfigNode::Map()));
-    read(defaults);
-  };
-  section("compensation",
-          [&](const ConfigReader& c) { study.compensation = ReadCompensationSettings(c); });
-  section("spec", [&](const ConfigReader& s) {
-    study.spec.position_mm = s.Number("position_mm", 0.2, GreaterThan(0));
-    study.spec.position_normal_mm =
-        s.Number("position_normal_mm", study.spec.position_mm, GreaterThan(0));
-    study.spec.normality_deg = s.Number("normality_deg", 0.5, GreaterThan(0));
-    if (s.Has("rotation_deg")) study.spec.rotation_deg = s.Number("rotation_deg", GreaterThan(0));
-    // Per-axis in-plane zone (replaces the radial one in the all-limits
-    // conformance and sets the capability limits along Tag X / Y).
-    if (s.Has("position_x_mm") != s.Has("position_y_mm")) {
-      s.Fail(s.Has("position_x_mm") ? "position_x_mm" : "position_y_mm",
-             "a per-axis zone needs both position_x_mm and position_y_mm");
-    }
-    if (s.Has("position_x_mm")) {
-      study.spec.position_x_mm = s.Number("position_x_mm", GreaterThan(0));
-      study.spec.position_y_mm = s.Number("position_y_mm", GreaterThan(0));
-    }
-    s.ReadOptionalMap("countersink_depth_mm", [&](const ConfigReader& w) {
-      study.spec.countersink_min_mm = w.Number("min");
-      study.spec.countersink_max_mm = w.Number("max");
-      if (!(*study.spec.countersink_min_mm < *study.spec.countersink_max_mm)) {
-        w.Fail("max", "must be greater than min");
-      }
-    });
-  });
-  section("statistics", [&](const ConfigReader& s) {
-    HistogramResolution& r = study.resolution;
-    r.position.bin_width = s.Number("position_bin_mm", 1e-4, InRange(1e-7, 0.1));
-    r.position.fine_range = s.Number("position_fine_range_mm", 1.0, InRange(1e-3, 1000));
-    r.angle.bin_width = s.Number("angle_bin_deg", 1e-4, InRange(1e-7, 0.1));
-    r.angle.fine_range = s.Number("angle_fine_range_deg", 1.0, InRange(1e-3, 180));
-    r.position.octave_bins = r.angle.octave_bins =
-        static_cast<int>(s.Integer("octave_bins", 256, InRange(4, 4096)));
-    r.hole_bin_factor = static_cast<int>(s.Integer("hole_bin_factor", 10, InRange(1, 1000)));
-    study.uncertainty.confidence = s.Number("confidence", 0.95, InRange(0.5, 0.9999));
-    study.uncertainty.full_precision = s.Boolean("full_precision", false);
-    for (const auto& [key, layout] :
-         {std::pair<const char*, HistogramLayout*>{"position", &r.position}, {"angle", &r.angle}}) {
-      if (layout->fine_range / layout->bin_width > 2e6) {
-        s.Fail(std::string(key) + "_fine_range_" + (layout == &r.position ? "mm" : "deg"),
-               "more than 2e6 fine bins: widen the bins or shorten the fine range");
-      }
+void ReadSpecSection(const ConfigReader& s, SpecLimits* spec) {
+  spec->position_mm = s.Number("position_mm", 0.2, GreaterThan(0));
+  spec->position_normal_mm = s.Number("position_normal_mm", spec->position_mm, GreaterThan(0));
+  spec->normality_deg = s.Number("normality_deg", 0.5, GreaterThan(0));
+  if (s.Has("rotation_deg")) spec->rotation_deg = s.Number("rotation_deg", GreaterThan(0));
+  // Per-axis in-plane zone (replaces the radial one in the all-limits
+  // conformance and sets the capability limits along Tag X / Y).
+  if (s.Has("position_x_mm") != s.Has("position_y_mm")) {
+    s.Fail(s.Has("position_x_mm") ? "position_x_mm" : "position_y_mm",
+           "a per-axis zone needs both position_x_mm and position_y_mm");
+  }
+  if (s.Has("position_x_mm")) {
+    spec->position_x_mm = s.Number("position_x_mm", GreaterThan(0));
+    spec->position_y_mm = s.Number("position_y_mm", GreaterThan(0));
+  }
+  s.ReadOptionalMap("countersink_depth_mm", [&](const ConfigReader& w) {
+    spec->countersink_min_mm = w.Number("min");
+    spec->countersink_max_mm = w.Number("max");
+    if (!(*spec->countersink_min_mm < *spec->countersink_max_mm)) {
+      w.Fail("max", "must be greater than min");
     }
   });
-  // The section of the study's type (and only that one).
-  const StudyTypeEntry& type = StudyTypeOf(study.type);
+}
+
+void ReadStatisticsSection(const ConfigReader& s, Study* study) {
+  HistogramResolution& r = study->resolution;
+  r.position.bin_width = s.Number("position_bin_mm", 1e-4, InRange(1e-7, 0.1));
+  r.position.fine_range = s.Number("position_fine_range_mm", 1.0, InRange(1e-3, 1000));
+  r.angle.bin_width = s.Number("angle_bin_deg", 1e-4, InRange(1e-7, 0.1));
+  r.angle.fine_range = s.Number("angle_fine_range_deg", 1.0, InRange(1e-3, 180));
+  r.position.octave_bins = r.angle.octave_bins =
+      static_cast<int>(s.Integer("octave_bins", 256, InRange(4, 4096)));
+  r.hole_bin_factor = static_cast<int>(s.Integer("hole_bin_factor", 10, InRange(1, 1000)));
+  study->uncertainty.confidence = s.Number("confidence", 0.95, InRange(0.5, 0.9999));
+  study->uncertainty.full_precision = s.Boolean("full_precision", false);
+  for (const auto& [key, layout] :
+       {std::pair<const char*, HistogramLayout*>{"position", &r.position}, {"angle", &r.angle}}) {
+    if (layout->fine_range / layout->bin_width > 2e6) {
+      s.Fail(std::string(key) + "_fine_range_" + (layout == &r.position ? "mm" : "deg"),
+             "more than 2e6 fine bins: widen the bins or shorten the fine range");
+    }
+  }
+}
+
+// The section of the study's type (and only that one).
+void ReadTypeSection(const ConfigReader& top, Study* study) {
+  const StudyTypeEntry& type = StudyTypeOf(study->type);
   for (const StudyTypeEntry* other : StudyTypeEntries()) {
     if (!other->section) continue;
     const std::string key = other->section;
@@ -662,17 +659,40 @@ Study ReadStudy(const StudyTree& source) {
       continue;
     }
     if (!top.Node(key)) top.Fail(key, "a " + key + " study needs a '" + key + "' section");
-    top.ReadMap(key, [&](const ConfigReader& r) { type.read_settings(r, &study); });
+    top.ReadMap(key, [&](const ConfigReader& r) { type.read_settings(r, study); });
   }
+}
+
+}  // namespace
+
+Study ReadStudy(const StudyTree& source) {
+  Study study;
+  study.file = source.path;
+  study.source = source;
+  const ConfigReader top(source.tree, "", &study.resolved);
+  ReadStudySection(top, &study);
+  const InverseKinematics ik = ReadPieces(top, &study);
+  // Optional sections: absent means every default, still recorded.
+  auto section = [&](const std::string& key, const std::function<void(const ConfigReader&)>& read) {
+    if (top.ReadOptionalMap(key, read)) return;
+    const ConfigNode empty = ConfigNode::Map();
+    const ConfigReader defaults(empty, key, &study.resolved.Set(key, ConfigNode::Map()));
+    read(defaults);
+  };
+  section("compensation",
+          [&](const ConfigReader& c) { study.compensation = ReadCompensationSettings(c); });
+  section("spec", [&](const ConfigReader& s) { ReadSpecSection(s, &study.spec); });
+  section("statistics", [&](const ConfigReader& s) { ReadStatisticsSection(s, &study); });
+  ReadTypeSection(top, &study);
   top.Finish();
   study.resolved.Set("files", source.files);
   CheckPrecisionTargets(study);
 
   const std::string problem = study.errors.Validate();
-  if (!problem.empty()) throw InputError(path + ": errors." + problem);
+  if (!problem.empty()) throw InputError(source.path + ": errors." + problem);
   CheckSampleCapacity(study, source.tree);
   study.warnings = PlausibilityWarnings(source.tree, study.cell.workpiece);
-  CheckReachability(study, *ik, source.tree, &study.warnings);
+  CheckReachability(study, ik, source.tree, &study.warnings);
   return study;
 }
 
