@@ -177,6 +177,22 @@ TEST_F(StudyValidationTest, LayoutsWithTooFewOrCollinearHolesAreRejectedByName) 
                  {"layouts.variants[1].name: duplicate layout name"});
 }
 
+// One reader, one range for every type's bootstrap: 20 ... 100000
+// resamples, and 0 (no intervals) only for the budget's indices.
+TEST_F(StudyValidationTest, EveryBootstrapHasTheSameRange) {
+  const std::string good = "    - name: corners\n      reference_holes: workpiece\n";
+  ExpectRejected(Study("  type: layouts\n",
+                       "layouts:\n  bootstrap_resamples: 19\n  variants:\n" + good),
+                 {"layouts.bootstrap_resamples: expected an integer in [20, 100000]"});
+  ExpectRejected(Study("  type: scenarios\n",
+                       "scenarios:\n  bootstrap_resamples: 0\n  variants:\n    - name: as_is\n"),
+                 {"scenarios.bootstrap_resamples: expected an integer in [20, 100000]"});
+  ExpectRejected(Study("  type: budget\n", "budget:\n  bootstrap_resamples: 10\n"),
+                 {"budget.bootstrap_resamples: expected 0 (no intervals) or 20 ... 100000"});
+  ExpectRejected(Study("  type: budget\n", "budget:\n  confidence: 0.9999\n"),
+                 {"budget.confidence: expected a number in [0.5, 0.999]"});
+}
+
 TEST_F(StudyValidationTest, BudgetGroupsAndSweepPathsAreChecked) {
   ExpectRejected(
       Study("  type: budget\n", "budget:\n  groups:\n    robot: [robot_kinematics, trackr]\n"),

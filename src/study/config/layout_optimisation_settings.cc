@@ -42,9 +42,7 @@ void ReadLayoutOptimisation(const ConfigReader& r, const Study& study,
                      : FrameErrorComponent::kInPlane;
   s->metrics = ReadMetrics(r, "metrics", kDefaultMetrics);
   s->verify = static_cast<int>(r.Integer("verify", 3, InRange(1, 20)));
-  s->bootstrap_resamples =
-      static_cast<int>(r.Integer("bootstrap_resamples", 400, InRange(1, 100000)));
-  s->confidence = r.Number("confidence", 0.95, InRange(0.5, 0.999));
+  ReadBootstrapSettings(r, /*none_allowed=*/false, &s->bootstrap_resamples, &s->confidence);
   s->search.seed = static_cast<std::uint64_t>(r.Integer("seed", 1, IntegerAtLeast(0)));
   const auto search = [&](const ConfigReader& q) {
     s->search.starts = static_cast<int>(q.Integer("starts", 6, InRange(1, 1000)));

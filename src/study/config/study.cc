@@ -181,6 +181,18 @@ void ApplyStudyOverride(StudyTree* tree, const ConfigNode& overrides, const std:
   }
 }
 
+void ReadBootstrapSettings(const ConfigReader& r, bool none_allowed, int* resamples,
+                           double* confidence) {
+  // A percentile interval needs a few tens of replicates at the least.
+  const std::int64_t n = r.Integer("bootstrap_resamples", *resamples,
+                                   InRange(none_allowed ? 0 : 20, 100000));
+  if (none_allowed && n > 0 && n < 20) {
+    r.Fail("bootstrap_resamples", "expected 0 (no intervals) or 20 ... 100000 resamples");
+  }
+  *resamples = static_cast<int>(n);
+  *confidence = r.Number("confidence", *confidence, InRange(0.5, 0.999));
+}
+
 std::vector<Metric> ReadMetrics(const ConfigReader& r, const std::string& key,
                                 const std::vector<Metric>& fallback) {
   std::vector<std::string> names;
@@ -220,9 +232,8 @@ const std::vector<Metric> kDefaultLayoutMetrics = {Metric::kPositionInplane, Met
 
 void ReadBudgetSettings(const ConfigReader& b, BudgetSettings* budget) {
   budget->metrics = ReadMetrics(b, "metrics", kDefaultBudgetMetrics);
-  budget->bootstrap_resamples =
-      static_cast<int>(b.Integer("bootstrap_resamples", 500, InRange(0, 100000)));
-  budget->confidence = b.Number("confidence", 0.95, InRange(0.5, 0.999));
+  ReadBootstrapSettings(b, /*none_allowed=*/true, &budget->bootstrap_resamples,
+                        &budget->confidence);
   std::vector<bool> used(kErrorSourceCount, false);
   if (!b.Has("groups")) {
     // One group per source, as the BRIEF's table lists them.
@@ -276,10 +287,8 @@ void ReadLayoutSettings(const ConfigReader& l, const WorkpieceDesign& workpiece,
   layouts->metrics = ReadMetrics(l, "metrics", kDefaultLayoutMetrics);
   layouts->leave_one_out = l.Boolean("leave_one_out", true);
   layouts->move_step_mm = l.Number("move_step_mm", 5.0, InRange(0, 100));
-  // Percentile intervals need a few hundred replicates to mean anything.
-  layouts->bootstrap_resamples =
-      static_cast<int>(l.Integer("bootstrap_resamples", 400, InRange(100, 100000)));
-  layouts->confidence = l.Number("confidence", 0.95, InRange(0.5, 0.999));
+  ReadBootstrapSettings(l, /*none_allowed=*/false, &layouts->bootstrap_resamples,
+                        &layouts->confidence);
   std::set<std::string> names;
   l.ForEachMap("variants", [&](const ConfigReader& v, int) {
     LayoutVariant variant;

@@ -189,6 +189,13 @@ void ReadSweepSettings(const ConfigReader& section, const ConfigNode& tree, Swee
 // Every swept value gives a valid study (read as a plain study with it).
 void CheckSweepValues(const StudyTree& source, const SweepSettings& sweep);
 
+// The bootstrap of a type's intervals (paired differences, Sobol indices):
+// bootstrap_resamples, 20 ... 100000 (or 0, no intervals, where
+// `none_allowed`), and confidence, 0.5 ... 0.999. The defaults are the
+// values the settings struct holds: each is stated once, there.
+void ReadBootstrapSettings(const ConfigReader& reader, bool none_allowed, int* resamples,
+                           double* confidence);
+
 // A list of metric names at `key` (`fallback` when absent).
 std::vector<Metric> ReadMetrics(const ConfigReader& reader, const std::string& key,
                                 const std::vector<Metric>& fallback);

@@ -43,8 +43,6 @@ void WriteQuantile(CsvWriter& csv, const MetricStatistics& s, double p) {
   csv.NumberAtResolution(q, s.histogram().ResolutionAt(q) / 100.0);
 }
 
-namespace {
-
 void OptionalNumber(CsvWriter& csv, const std::optional<double>& value) {
   if (value) {
     csv.Number(*value);
@@ -52,6 +50,8 @@ void OptionalNumber(CsvWriter& csv, const std::optional<double>& value) {
     csv.Empty();
   }
 }
+
+namespace {
 
 double Percent(std::int64_t part, std::int64_t whole) {
   return whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0;
@@ -182,6 +182,19 @@ void WritePanelMeanAndQuantiles(CsvWriter& csv, const RunStatistics& s, Metric m
                 "mean", flags);
   WritePanelQuantile(csv, s, metric, kP95Index, settings, "p95", flags);
   WritePanelQuantile(csv, s, metric, kP99Index, settings, "p99", flags);
+}
+
+void WritePanelMetricCells(CsvWriter& csv, const RunStatistics& s, Metric metric,
+                           const UncertaintySettings& settings, bool with_max,
+                           std::vector<std::string>* flags) {
+  const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
+  csv.Integer(stat.count());
+  if (stat.count() == 0) {
+    for (int k = 0; k < 3 * 4 + (with_max ? 1 : 0); ++k) csv.Empty();
+    return;
+  }
+  WritePanelMeanAndQuantiles(csv, s, metric, settings, flags);
+  if (with_max) csv.Number(stat.moments().Max());
 }
 
 void WriteFlags(CsvWriter& csv, const std::vector<std::string>& flags) {

@@ -4,6 +4,7 @@
 // atomically (io/atomic_files.h).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,15 @@ void WritePanelQuantile(CsvWriter& csv, const RunStatistics& s, Metric metric, s
 void WritePanelMeanAndQuantiles(CsvWriter& csv, const RunStatistics& s, Metric metric,
                                 const UncertaintySettings& settings,
                                 std::vector<std::string>* flags);
+// A variant's row of a per-variant, per-metric table (layouts.csv,
+// scenarios.csv, layout_optimisation.csv): n, then the compensated panel
+// mean, p95 and p99 of `metric` with their uncertainty, then its maximum
+// when `with_max`; empty cells when no hole was drilled.
+void WritePanelMetricCells(CsvWriter& csv, const RunStatistics& s, Metric metric,
+                           const UncertaintySettings& settings, bool with_max,
+                           std::vector<std::string>* flags);
+// A number, or an empty cell.
+void OptionalNumber(CsvWriter& csv, const std::optional<double>& value);
 // A paired difference as an Estimate: its standard error is u.
 Estimate DifferenceEstimate(const DifferenceInterval& d);
 Estimate DifferenceEstimate(const QuantileDifference& d);

@@ -774,13 +774,6 @@ std::string SearchStatus(const SearchState& s, const Evaluation& fresh) {
   return "verified";
 }
 
-void OptionalNumber(CsvWriter& csv, const std::optional<double>& value) {
-  if (value) {
-    csv.Number(*value);
-  } else {
-    csv.Empty();
-  }
-}
 
 // A value, its u and its interval (value -+ z u), empty cells without u.
 void ValueWithU(CsvWriter& csv, double value, const std::optional<double>& u, double z) {

@@ -271,19 +271,14 @@ void WriteMainCsv(const Study& study, const Verification& v, std::ostream& out) 
     const RunStatistics& s = v.runs[l].result.statistics;
     for (std::size_t m = 0; m < settings.metrics.size(); ++m) {
       const Metric metric = settings.metrics[m];
-      const MetricStatistics& stat = s.Panel(Stage::kCompensated, metric);
       std::vector<std::string> flags;
       csv.Text(e.name).Text(e.role).Integer(static_cast<std::int64_t>(e.holes.size()));
       csv.Text(LayoutObjectiveName(settings.objective))
           .Text(FrameErrorComponentName(settings.component))
           .Number(e.objective_mm);
       csv.Text(e.found ? e.found->status : "").Text(l == v.winner ? "true" : "false");
-      csv.Text(MetricName(metric)).Text(MetricUnit(metric)).Integer(stat.count());
-      if (stat.count() == 0) {
-        for (int k = 0; k < 3 * 4; ++k) csv.Empty();
-      } else {
-        WritePanelMeanAndQuantiles(csv, s, metric, unc, &flags);
-      }
+      csv.Text(MetricName(metric)).Text(MetricUnit(metric));
+      WritePanelMetricCells(csv, s, metric, unc, /*with_max=*/false, &flags);
       WriteEstimate(csv, HolesConformancePct(s, unc.confidence), 0.0, unc,
                     "holes_conformance_pct", &flags);
       const QuantileDifference& d = v.differences[l][m].p95;

@@ -31,13 +31,6 @@ std::vector<HoleValue> MetricValues(const Study& study) {
   return values;
 }
 
-void OptionalCell(CsvWriter& csv, const std::optional<double>& v) {
-  if (v) {
-    csv.Number(*v);
-  } else {
-    csv.Empty();
-  }
-}
 
 }  // namespace
 
@@ -238,16 +231,11 @@ void WriteLayoutsCsv(const Study& study, const LayoutStudyResults& r, std::ostre
       std::vector<std::string> flags;
       csv.Text(settings.layouts[l].name)
           .Integer(static_cast<std::int64_t>(settings.layouts[l].holes.size()));
-      csv.Text(MetricName(metric)).Text(MetricUnit(metric)).Integer(stat.count());
-      if (stat.count() == 0) {
-        for (int k = 0; k < 3 * 4 + 1; ++k) csv.Empty();
-      } else {
-        // The panel figures with their batch-means uncertainty, as in
-        // summary.csv.
-        WritePanelMeanAndQuantiles(csv, s, metric, unc, &flags);
-        csv.Number(stat.moments().Max());
-      }
-      OptionalCell(csv, stat.spec_limit());
+      csv.Text(MetricName(metric)).Text(MetricUnit(metric));
+      // The panel figures with their batch-means uncertainty, as in
+      // summary.csv.
+      WritePanelMetricCells(csv, s, metric, unc, /*with_max=*/true, &flags);
+      OptionalNumber(csv, stat.spec_limit());
       if (stat.ConformancePct()) {
         WriteEstimate(csv, PanelConformancePct(s, Stage::kCompensated, metric, unc.confidence), 0.0,
                       unc, "conformance_pct", &flags);

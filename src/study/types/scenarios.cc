@@ -40,9 +40,8 @@ std::string Signed(double value, int decimals) {
 
 void ReadScenarioSettings(const ConfigReader& r, ScenarioSettings* settings) {
   settings->metrics = ReadMetrics(r, "metrics", kDefaultScenarioMetrics);
-  settings->bootstrap_resamples =
-      static_cast<int>(r.Integer("bootstrap_resamples", 400, InRange(1, 100000)));
-  settings->confidence = r.Number("confidence", 0.95, InRange(0.5, 0.999));
+  ReadBootstrapSettings(r, /*none_allowed=*/false, &settings->bootstrap_resamples,
+                        &settings->confidence);
   std::set<std::string> names;
   r.ForEachMap("variants", [&](const ConfigReader& v, int) {
     ScenarioVariant variant;
@@ -280,18 +279,8 @@ void ScenarioTables::WriteMetricRow(std::size_t s, std::size_t m, const VariantR
   const MetricStatistics& open = st.Panel(Stage::kOpenLoop, metric);
   std::vector<std::string> flags;
   csv.Text(settings_.variants[s].name).Text(MetricName(metric)).Text(MetricUnit(metric));
-  csv.Integer(stat.count());
-  if (stat.count() == 0) {
-    for (int k = 0; k < 3 * 4 + 1; ++k) csv.Empty();
-  } else {
-    WritePanelMeanAndQuantiles(csv, st, metric, unc, &flags);
-    csv.Number(stat.moments().Max());
-  }
-  if (const auto limit = stat.spec_limit()) {
-    csv.Number(*limit);
-  } else {
-    csv.Empty();
-  }
+  WritePanelMetricCells(csv, st, metric, unc, /*with_max=*/true, &flags);
+  OptionalNumber(csv, stat.spec_limit());
   if (stat.ConformancePct()) {
     WriteEstimate(csv, PanelConformancePct(st, Stage::kCompensated, metric, unc.confidence), 0.0,
                   unc, "conformance_pct", &flags);

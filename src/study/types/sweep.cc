@@ -310,14 +310,6 @@ void WriteSweepCsv(const Study& study, const SweepResults& r, std::ostream& out)
   for (const SweepPoint& p : r.bisection) WriteSweepPoint(csv, p, study.uncertainty, "bisection");
 }
 
-void WriteOptionalCell(CsvWriter& csv, const std::optional<double>& v) {
-  if (v) {
-    csv.Number(*v);
-  } else {
-    csv.Empty();
-  }
-}
-
 // A conformance to the digits of its u, but never so that it reads equal to
 // the target it met or failed (FormatAgainst); its u to two digits (every
 // digit with statistics.full_precision).
@@ -327,7 +319,7 @@ void WriteBracketConformance(CsvWriter& csv, const std::optional<Estimate>& c, d
     csv.Empty().Empty();
   } else if (!c->u || *c->u <= 0 || full_precision) {
     csv.Number(c->value);
-    WriteOptionalCell(csv, c->u);
+    OptionalNumber(csv, c->u);
   } else {
     const int decimals = TwoSignificantDecimals(*c->u);
     csv.Text(FormatAgainst(c->value, target, decimals));
@@ -361,8 +353,8 @@ void WriteAllocationCsv(const Study& study, const SweepResults& r, std::ostream&
     const Allocation& a = r.allocations[i];
     if (two) csv.Number(a.second);
     csv.Text(what).Number(target.conformance_pct);
-    WriteOptionalCell(csv, a.largest_meeting);
-    WriteOptionalCell(csv, a.first_failing);
+    OptionalNumber(csv, a.largest_meeting);
+    OptionalNumber(csv, a.first_failing);
     WriteBracketConformance(csv, a.conformance_meeting, target.conformance_pct, full);
     WriteBracketConformance(csv, a.conformance_failing, target.conformance_pct, full);
     std::vector<std::string> flags;
@@ -374,7 +366,7 @@ void WriteAllocationCsv(const Study& study, const SweepResults& r, std::ostream&
       if (a.crossing->u && *a.crossing->u > 0 && !full) {
         csv.Text(FormatFixed(*a.crossing->u, TwoSignificantDecimals(*a.crossing->u)));
       } else {
-        WriteOptionalCell(csv, a.crossing->u);
+        OptionalNumber(csv, a.crossing->u);
       }
     } else {
       csv.Empty().Empty().Empty().Empty().Empty();
