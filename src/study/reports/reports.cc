@@ -446,6 +446,8 @@ std::vector<std::string> OutOfRangeWarnings(const RunStatistics& statistics) {
   return warnings;
 }
 
+// One flat list of the manifest's fields in the order the file has them
+// (84 lines): kept whole so that the file's layout reads top to bottom.
 std::string ManifestJson(const Study& study, const RunSummary& run,
                          const std::vector<std::string>& reports, const RunStatistics* statistics,
                          const std::vector<std::string>& run_warnings,
