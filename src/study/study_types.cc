@@ -32,7 +32,8 @@ void CheckSweep(Study* study, const std::function<void(const std::string&)>&) {
   CheckSweepValues(study->source, study->sweep);
 }
 void ReadLayoutOptimisationSection(const ConfigReader& r, Study* study) {
-  ReadLayoutOptimisation(r, *study, &study->layout_optimisation);
+  ReadLayoutOptimisation(r, study->cell.workpiece, study->workpiece_surface,
+                         &study->layout_optimisation);
 }
 void ReadScenarios(const ConfigReader& r, Study* study) {
   ReadScenarioSettings(r, &study->scenarios);

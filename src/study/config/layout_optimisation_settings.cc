@@ -60,8 +60,8 @@ void ReadSearchBudget(const ConfigReader& r, LayoutOptimisationSettings* s) {
 
 // The discrete search's candidate holes, none within the keep-out of a
 // drill hole, and at least k of them.
-void ReadCandidates(const ConfigReader& r, const Study& study, LayoutOptimisationSettings* s) {
-  const std::optional<WorkpieceSurface>& surface = study.workpiece_surface;
+void ReadCandidates(const ConfigReader& r, const WorkpieceDesign& workpiece,
+                    const std::optional<WorkpieceSurface>& surface, LayoutOptimisationSettings* s) {
   if (r.Has("zones")) r.Fail("zones", "give either zones (continuous) or candidates, not both");
   std::set<std::string> ids;
   r.ForEachMap("candidates", [&](const ConfigReader& c, int) {
@@ -78,7 +78,7 @@ void ReadCandidates(const ConfigReader& r, const Study& study, LayoutOptimisatio
       candidate.normal = ReadDirection(c, "normal");
     }
     const double keep_out = surface ? surface->keep_out.drill_hole_mm : 0.0;
-    for (const DrillHole& h : study.cell.workpiece.drill_holes) {
+    for (const DrillHole& h : workpiece.drill_holes) {
       if ((h.o_T_h.translation() - candidate.position_mm).norm() < keep_out) {
         c.Fail("", "candidate '" + candidate.id + "' is within " + FormatNumber(keep_out) +
                        " mm (keep_out.drill_hole_mm) of drill hole " + h.id);
@@ -95,8 +95,8 @@ void ReadCandidates(const ConfigReader& r, const Study& study, LayoutOptimisatio
 
 // The continuous search's zones: the named ones of the workpiece surface,
 // or all of them.
-void ReadZones(const ConfigReader& r, const Study& study, LayoutOptimisationSettings* s) {
-  const std::optional<WorkpieceSurface>& surface = study.workpiece_surface;
+void ReadZones(const ConfigReader& r, const std::optional<WorkpieceSurface>& surface,
+               LayoutOptimisationSettings* s) {
   if (!surface || surface->zones.empty()) {
     r.Fail("",
            "a continuous search needs the workpiece piece's surface with zones "
@@ -145,7 +145,8 @@ void ReadUserLayouts(const ConfigReader& r, LayoutOptimisationSettings* s) {
 
 }  // namespace
 
-void ReadLayoutOptimisation(const ConfigReader& r, const Study& study,
+void ReadLayoutOptimisation(const ConfigReader& r, const WorkpieceDesign& workpiece,
+                            const std::optional<WorkpieceSurface>& surface,
                             LayoutOptimisationSettings* s) {
   ReadK(r, s);
   if (r.Has("target_mm")) {
@@ -165,9 +166,9 @@ void ReadLayoutOptimisation(const ConfigReader& r, const Study& study,
   ReadSearchBudget(r, s);
   s->discrete = r.Has("candidates");
   if (s->discrete) {
-    ReadCandidates(r, study, s);
+    ReadCandidates(r, workpiece, surface, s);
   } else {
-    ReadZones(r, study, s);
+    ReadZones(r, surface, s);
   }
   ReadUserLayouts(r, s);
 }

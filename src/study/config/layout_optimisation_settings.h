@@ -7,6 +7,8 @@
 
 #include "io/config_tree.h"
 #include "optimisation/layout_search.h"
+#include "optimisation/workpiece_surface.h"
+#include "simulation/cell_design.h"
 #include "simulation/run_statistics.h"
 
 namespace posebudget {
@@ -41,11 +43,13 @@ struct LayoutOptimisationSettings {
 };
 
 struct Study;
-// Reads the `layout_optimisation` section (the workpiece and its surface
-// already read into `study`). ConfigError naming the key for an unknown
-// objective, an unknown zone, k larger than the candidates, a candidate in a
-// drill hole's keep-out, or a continuous search without zones.
-void ReadLayoutOptimisation(const ConfigReader& reader, const Study& study,
+// Reads the `layout_optimisation` section against the workpiece it places
+// holes on and its surface (none: candidates only). ConfigError naming the
+// key for an unknown objective, an unknown zone, k larger than the
+// candidates, a candidate in a drill hole's keep-out, or a continuous
+// search without zones.
+void ReadLayoutOptimisation(const ConfigReader& reader, const WorkpieceDesign& workpiece,
+                            const std::optional<WorkpieceSurface>& surface,
                             LayoutOptimisationSettings* settings);
 
 // The Monte Carlo runs the study will make: workpiece, user and found layouts.
