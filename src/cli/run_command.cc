@@ -141,6 +141,8 @@ CommandAction AddRunCommand(CLI::App& app) {
       };
       options.phase = [&progress](const std::string& what) { progress.Phase(what); };
     }
+    if (!args->quiet)
+      for (const std::string& note : study.input_notes) std::cerr << note << "\n";
     progress.Start("running " + std::string(StudyTypeName(study.type)) + " study '" + study.name +
                    "': " + Count(study.samples, "sample", "samples") + ", " +
                    Count(threads, "thread", "threads"));
@@ -195,6 +197,7 @@ CommandAction AddValidateCommand(CLI::App& app) {
               << "; " << Count(sources_on, "error source", "error sources") << " on"
               << (names.empty() ? "" : ": " + names) << "\n"
               << memory << "\n";
+    for (const std::string& note : study.input_notes) std::cout << note << "\n";
     return 0;
   };
 }

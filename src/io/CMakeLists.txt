@@ -1,1 +1,1 @@
-target_sources(posebudget_core PRIVATE number_format.cc csv.cc atomic_files.cc point_file.cc input_file.cc config_tree.cc sha256.cc json_writer.cc json_value.cc)
+target_sources(posebudget_core PRIVATE number_format.cc csv.cc atomic_files.cc point_file.cc csv_columns.cc input_file.cc config_tree.cc sha256.cc json_writer.cc json_value.cc)

@@ -75,15 +75,25 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file) {
 
 void ParseCsvRows(const std::string& text, const std::string& file,
                   const std::function<void(CsvRow&)>& on_row) {
+  ParseCsvRows(text, file, ',', on_row);
+}
+
+void ParseCsvRows(const std::string& text, const std::string& file, char separator,
+                  const std::function<void(CsvRow&)>& on_row) {
   CsvRow row;
   std::string field;
   int line = 1;
   row.line = 1;
+  // Column of the current character (UTF-8 continuation bytes do not count)
+  // and of the current field's start.
+  int column = 0;
+  int field_column = 1;
   bool in_quotes = false;
   bool after_quote = false;  // just closed a quoted field
   bool row_has_content = false;
   auto end_field = [&] {
     row.fields.push_back(field);
+    row.columns.push_back(field_column);
     field.clear();
     after_quote = false;
   };
@@ -95,44 +105,50 @@ void ParseCsvRows(const std::string& text, const std::string& file,
   };
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
+    if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) ++column;
     if (in_quotes) {
       if (c == '"') {
         if (i + 1 < text.size() && text[i + 1] == '"') {
           field += '"';
           ++i;
+          ++column;
         } else {
           in_quotes = false;
           after_quote = true;
         }
       } else {
-        if (c == '\n') ++line;
+        if (c == '\n') {
+          ++line;
+          column = 0;
+        }
         field += c;
       }
       continue;
     }
-    if (c == ',') {
+    if (c == separator) {
       end_field();
+      field_column = column + 1;
       row_has_content = true;
     } else if (c == '\n' || c == '\r') {
       if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
       end_row();
       ++line;
       row.line = line;
+      column = 0;
+      field_column = 1;
     } else if (c == '"' && field.empty() && !after_quote) {
       in_quotes = true;
       row_has_content = true;
     } else if (after_quote) {
-      throw CsvError(file, line, "text after a closing quote");
+      throw CsvError(file, line, column, "text after a closing quote");
     } else {
       field += c;
       if (c != ' ' && c != '\t') row_has_content = true;
     }
   }
-  if (in_quotes) throw CsvError(file, row.line, "unterminated quoted field");
+  if (in_quotes) throw CsvError(file, row.line, field_column, "unterminated quoted field");
   end_row();
 }
-
-namespace {
 
 std::string ReadCsvText(const std::string& path) {
   std::string content, problem;
@@ -143,8 +159,6 @@ std::string ReadCsvText(const std::string& path) {
   if (content.compare(0, kUtf8Bom.size(), kUtf8Bom) == 0) content.erase(0, kUtf8Bom.size());
   return content;
 }
-
-}  // namespace
 
 std::vector<CsvRow> ReadCsvFile(const std::string& path) {
   return ParseCsv(ReadCsvText(path), path);

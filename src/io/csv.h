@@ -40,13 +40,20 @@ class CsvWriter {
 struct CsvRow {
   int line = 0;  // 1-based line of the row's first character
   std::vector<std::string> fields;
+  // 1-based column (in characters, UTF-8 aware) of each field's first
+  // character on its line, for messages.
+  std::vector<int> columns;
 };
 
 class CsvError : public std::runtime_error {
  public:
   CsvError(const std::string& file, int line, const std::string& message)
-      : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
-                           message) {}
+      : CsvError(file, line, 0, message) {}
+  // "file:line:column: message" (the column left out when 0).
+  CsvError(const std::string& file, int line, int column, const std::string& message)
+      : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) +
+                           (line > 0 && column > 0 ? ":" + std::to_string(column) : std::string()) +
+                           ": " + message) {}
 };
 
 // Parses CSV text; blank lines are skipped. Throws CsvError (naming `file`
@@ -56,6 +63,13 @@ std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& file);
 // from it), so that a large file is never held as a whole vector of rows.
 void ParseCsvRows(const std::string& text, const std::string& file,
                   const std::function<void(CsvRow&)>& on_row);
+// As ParseCsvRows with another field separator (';' where spreadsheets
+// write a decimal comma).
+void ParseCsvRows(const std::string& text, const std::string& file, char separator,
+                  const std::function<void(CsvRow&)>& on_row);
+// A file's text as the parsers take it: a leading UTF-8 byte-order mark is
+// skipped; throws CsvError, with the reason, if it cannot be read.
+std::string ReadCsvText(const std::string& path);
 // Reads and parses a file (a leading UTF-8 byte-order mark is skipped);
 // throws CsvError, with the reason, if it cannot be read.
 std::vector<CsvRow> ReadCsvFile(const std::string& path);

@@ -419,7 +419,7 @@ SearchOutcome SearchContinuousLayouts(const LayoutObjective& objective,
     found.feasible = found.feasible && found.objective_mm < kDegenerateLayoutObjective;
     for (int i = 0; i < k; ++i) {
       const Vec2 uv(x[2 * i], x[2 * i + 1]);
-      found.holes.push_back(ReferenceHole{HoleId(i), surface.Point(uv), surface.Normal(uv)});
+      found.holes.push_back(ReferenceHole{HoleId(i), surface.Point(uv), surface.Normal(uv), std::nullopt});
       found.uv_mm.push_back(uv);
       std::string zone;
       double best = std::numeric_limits<double>::infinity();
@@ -544,7 +544,7 @@ SearchOutcome ExchangeSearch(const LayoutObjective& objective,
     std::sort(chosen.begin(), chosen.end());
     for (const int c : chosen) {
       const LayoutCandidate& cand = candidates[static_cast<std::size_t>(c)];
-      found.holes.push_back(ReferenceHole{cand.id, cand.position_mm, cand.normal});
+      found.holes.push_back(ReferenceHole{cand.id, cand.position_mm, cand.normal, std::nullopt});
     }
     found.objective_mm = current;
     found.feasible = current < kDegenerateLayoutObjective;

@@ -4,6 +4,7 @@
 // workpiece placement): the chain never uses them, only measurements.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ struct ReferenceHole {
   std::string id;
   Vec3 position_mm = Vec3::Zero();  // design frame O
   Vec3 normal = Vec3::UnitZ();      // unit; the manufacturing error lies in its tangent plane
+  // As built minus design, in O, when measured (errors.reference_holes.as_built):
+  // it replaces the sampled manufacturing error.
+  std::optional<Vec3> as_built_deviation_mm;
 };
 
 struct DrillHole {

@@ -69,7 +69,9 @@ void DrawTrueCell(const CellDesign& design, const ErrorModel& errors, const Sour
   RandomStream stream = address.Stream(ErrorSource::kReferenceHoles, substream::kTrueCell);
   for (std::size_t i = 0; i < holes.size(); ++i) {
     Vec3 p = holes[i].position_mm;
-    if (on(ErrorSource::kReferenceHoles)) {
+    if (on(ErrorSource::kReferenceHoles) && holes[i].as_built_deviation_mm) {
+      p += *holes[i].as_built_deviation_mm;  // measured: fixed, not sampled
+    } else if (on(ErrorSource::kReferenceHoles)) {
       // The error lies in the hole's tangent plane: a position tolerance.
       Vec3 u, v;
       OrthonormalBasis(holes[i].normal, &u, &v);

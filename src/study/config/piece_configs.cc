@@ -9,6 +9,7 @@
 #include "io/input_limits.h"
 #include "io/number_format.h"
 #include "robot/kinematic_errors.h"
+#include "study/config/hole_list.h"
 #include "study/config/robot_config.h"
 
 namespace posebudget {
@@ -20,6 +21,9 @@ const std::vector<std::string> kDistributionForms = {"normal", "uniform", "max",
 const std::vector<std::vector<std::string>> kTransverseKeys = {{"transverse"},
                                                                {"horizontal", "vertical"}};
 const std::vector<std::vector<std::string>> kRepeatabilityKeys = {{"rp_mm"}, {"position_mm"}};
+// A reference hole's error: sampled from a distribution, or measured.
+const std::vector<std::vector<std::string>> kReferenceHoleErrorKeys = {{"position_mm"},
+                                                                       {"as_built"}};
 
 // The largest magnitude of a distribution's parameters, from the unit its
 // key names (position_mm, alpha_deg, delta_k): every distribution is an
@@ -78,6 +82,7 @@ const std::vector<AlternativeKeys>& PieceAlternatives() {
   static const std::vector<AlternativeKeys> alternatives = {
       {"tracker.noise", kTransverseKeys, "given_as", {"sigma_per_mpe"}},
       {"errors.robot_repeatability", kRepeatabilityKeys, "", {}},
+      {"errors.reference_holes", kReferenceHoleErrorKeys, "", {}},
   };
   return alternatives;
 }
@@ -232,10 +237,22 @@ void ValidateReferenceHoles(const ConfigReader& r, const std::string& key,
   }
 }
 
-WorkpieceDesign ReadWorkpiece(const ConfigReader& r) {
+WorkpieceDesign ReadWorkpiece(const ConfigReader& r, std::vector<ImportedHoleList>* imported) {
   WorkpieceDesign w;
   w.name = r.String("name");
-  w.reference_holes = ReadReferenceHoles(r, "reference_holes");
+  ImportedHoleList list;
+  if (IsCsvHoleList(r, "reference_holes")) {
+    w.reference_holes = ReadReferenceHoleCsv(r, "reference_holes", &list);
+    if (imported) imported->push_back(list);
+  } else {
+    w.reference_holes = ReadReferenceHoles(r, "reference_holes");
+  }
+  if (IsCsvHoleList(r, "drill_holes")) {
+    list = ImportedHoleList();
+    w.drill_holes = ReadDrillHoleCsv(r, "drill_holes", &list);
+    if (imported) imported->push_back(list);
+    return w;
+  }
   std::map<std::string, int> seen;
   r.ForEachMap("drill_holes", [&](const ConfigReader& h, int index) {
     DrillHole hole;
@@ -446,7 +463,7 @@ void ReadCellLayout(const ConfigReader& r, CellDesign* cell) {
             [&](const ConfigReader& d) { plan.drilling_station = station_of(d, "station"); });
 }
 
-ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask) {
+ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask, AsBuiltDeviations* as_built) {
   ErrorModel m;
   auto section = [&](ErrorSource source, const std::function<void(const ConfigReader&)>& read) {
     const std::string name = ErrorSourceName(source);
@@ -457,8 +474,15 @@ ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask) {
     });
     (*mask)[static_cast<int>(source)] = enabled;
   };
-  section(ErrorSource::kReferenceHoles,
-          [&](const ConfigReader& s) { m.reference_hole_mm = ReadDistribution(s, "position_mm"); });
+  section(ErrorSource::kReferenceHoles, [&](const ConfigReader& s) {
+    if (s.Alternative(kReferenceHoleErrorKeys) == 1) {
+      if (!as_built) s.Fail("as_built", "as-built deviations apply only to a study's workpiece");
+      *as_built = ReadAsBuiltCsv(s, "as_built");
+      m.reference_hole_mm = Distribution::Off();
+    } else {
+      m.reference_hole_mm = ReadDistribution(s, "position_mm");
+    }
+  });
   section(ErrorSource::kTracker, [&](const ConfigReader& s) {
     m.tracker.in_situ_sigma_mm =
         s.Number("in_situ_sigma_mm", 0.0, Within(kMaxErrorMm, AtLeast(0)));

@@ -54,7 +54,11 @@ EndEffectorDesign ReadEndEffector(const ConfigReader& reader);
 // A drill hole's `normal` is its Tag Z, the drilling direction: it points
 // INTO the skin, the opposite of CAD's outward surface normal (with
 // outward normals no hole is reachable, which ReadStudy reports as such).
-WorkpieceDesign ReadWorkpiece(const ConfigReader& reader);
+// Either list may instead be a CSV file, {csv: FILE, ...} (see
+// study/config/hole_list.h); `imported` then receives where its rows came from.
+struct ImportedHoleList;
+WorkpieceDesign ReadWorkpiece(const ConfigReader& reader,
+                              std::vector<ImportedHoleList>* imported = nullptr);
 // Rejects fewer than 3 reference holes, (nearly) collinear ones, duplicate
 // ids and zero-length normals, naming `where` (e.g. "layout 'corners'").
 void ValidateReferenceHoles(const ConfigReader& reader, const std::string& key,
@@ -73,7 +77,11 @@ void ReadCellLayout(const ConfigReader& reader, CellDesign* cell);
 
 // The error sources: each section has `enabled` and its distributions.
 // `enabled` is returned in `mask`.
-ErrorModel ReadErrorModel(const ConfigReader& reader, SourceMask* mask);
+// `errors.reference_holes.as_built: {csv: ...}` (instead of position_mm)
+// goes to `as_built` (see study/config/hole_list.h).
+struct AsBuiltDeviations;
+ErrorModel ReadErrorModel(const ConfigReader& reader, SourceMask* mask,
+                          AsBuiltDeviations* as_built = nullptr);
 
 CompensationSettings ReadCompensationSettings(const ConfigReader& reader);
 

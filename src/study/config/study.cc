@@ -8,6 +8,7 @@
 #include "io/number_format.h"
 #include "simulation/sample_simulator.h"
 #include "statistics/exact_moments.h"
+#include "study/config/hole_list.h"
 #include "study/config/piece_configs.h"
 #include "study/config/robot_config.h"
 
@@ -34,6 +35,12 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
   if (!node) study.Fail(key, "missing required piece (a file path or a map)");
   auto load = [&](const ConfigNode& path_node, const std::string& key_path) {
     const std::string path = (directory / path_node.scalar).lexically_normal().string();
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
+      throw ConfigError(path_node.mark, key_path,
+                        "names a CSV file (" + path +
+                            "), but a piece is a YAML file; a CSV hole list goes in the "
+                            "workpiece, as drill_holes: {csv: FILE} or reference_holes: {csv: FILE}");
+    }
     // Read here, not by LoadConfigFile, so that a file that cannot be read
     // is reported at the key that names it, with the reason.
     std::string content, problem;
@@ -84,6 +91,25 @@ void CheckPlanAgainstEndEffector(const ConfigReader& cell_reader, const CellDesi
     cell_reader.Fail("calibration", "calibration.flange.jog_target: the end effector has only " +
                                         std::to_string(cell.end_effector.targets_mm.cols()) +
                                         " targets (0-based index)");
+  }
+}
+
+// Imported hole lists: on the workpiece's surface (when it has one), and
+// what was read, for `validate`.
+void CheckImportedHoles(Study& study, const std::vector<ImportedHoleList>& imported) {
+  for (const ImportedHoleList& list : imported) {
+    if (study.workpiece_surface) {
+      std::vector<Vec3> positions;
+      if (list.key == "drill_holes") {
+        for (const DrillHole& h : study.cell.workpiece.drill_holes)
+          positions.push_back(h.o_T_h.translation());
+      } else {
+        for (const ReferenceHole& h : study.cell.workpiece.reference_holes)
+          positions.push_back(h.position_mm);
+      }
+      CheckHolesOnSurface(*study.workpiece_surface, list, positions);
+    }
+    study.input_notes.push_back(list.summary);
   }
 }
 
@@ -577,8 +603,10 @@ Study ReadStudy(const StudyTree& source) {
   piece("end_effector",
         [&](const ConfigReader& r) { study.cell.end_effector = ReadEndEffector(r); });
   piece("workpiece", [&](const ConfigReader& r) {
-    study.cell.workpiece = ReadWorkpiece(r);
+    std::vector<ImportedHoleList> imported;
+    study.cell.workpiece = ReadWorkpiece(r, &imported);
     study.workpiece_surface = ReadWorkpieceSurface(r, study.cell.workpiece);
+    CheckImportedHoles(study, imported);
   });
   piece("cell", [&](const ConfigReader& r) {
     ReadCellLayout(r, &study.cell);
@@ -588,7 +616,17 @@ Study ReadStudy(const StudyTree& source) {
     if (!error.empty()) r.Fail("calibration", error);
   });
   piece("errors", [&](const ConfigReader& r) {
-    study.errors = ReadErrorModel(r, &study.sources);
+    AsBuiltDeviations as_built;
+    study.errors = ReadErrorModel(r, &study.sources, &as_built);
+    if (!as_built.path.empty()) {
+      ApplyAsBuilt(as_built, &study.cell.workpiece.reference_holes);
+      study.input_notes.push_back(
+          "reference-hole error: as built, measured deviations of " +
+          std::to_string(as_built.holes.size()) + " holes from " + as_built.path +
+          (study.sources[static_cast<int>(ErrorSource::kReferenceHoles)]
+               ? " (fixed, not sampled)"
+               : " (read, but errors.reference_holes is not enabled)"));
+    }
     const double in_situ = study.errors.tracker.in_situ_sigma_mm;
     study.errors.tracker = tracker.noise;
     study.errors.tracker.in_situ_sigma_mm = in_situ;

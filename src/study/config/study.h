@@ -154,6 +154,9 @@ struct Study {
   // the nominal robot cannot reach through the nominal frames (they are
   // simulated and reported as unreachable). `--strict` makes them errors.
   std::vector<StudyWarning> warnings;
+  // What was read from imported files (hole lists from CSV: count, bounding
+  // box, units; as-built deviations), one line each, for `validate`.
+  std::vector<std::string> input_notes;
 
   // Every value read, defaults filled in: the manifest's "resolved study".
   ConfigNode resolved;
