@@ -14,5 +14,6 @@ CommandAction AddMatchCommand(CLI::App& app);
 CommandAction AddReportCommand(CLI::App& app);
 CommandAction AddRunCommand(CLI::App& app);
 CommandAction AddValidateCommand(CLI::App& app);
+CommandAction AddTrackerFitCommand(CLI::App& app);
 
 }  // namespace posebudget::cli

@@ -41,6 +41,7 @@ int Run(int argc, char** argv) {
   actions.push_back(cli::AddValidateCommand(app));
   actions.push_back(cli::AddMatchCommand(app));
   actions.push_back(cli::AddReportCommand(app));
+  actions.push_back(cli::AddTrackerFitCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,1 +1,1 @@
-target_sources(posebudget_core PRIVATE tracker.cc station_transfer.cc point_match.cc)
+target_sources(posebudget_core PRIVATE tracker.cc tracker_fit.cc station_transfer.cc point_match.cc)
