@@ -15,6 +15,16 @@ namespace {
 using Vec5 = Eigen::Matrix<double, 5, 1>;
 using Mat5 = Eigen::Matrix<double, 5, 5>;
 
+constexpr int kMaxIterations = 200;
+// A step that lowers the NLL by less has converged: 1e-9 of the smallest
+// difference that matters (the interval threshold z^2 / 2 is about 2).
+constexpr double kConvergedNll = 1e-9;
+// An interval bound is where the profile NLL is within kRootNll of its
+// threshold (z^2 / 2 = 1.92 at 95 %: 1e-6 of it moves the bound by less
+// than 1e-6 of its standard error); at most kRootSteps regula-falsi steps.
+constexpr double kRootNll = 2e-6;
+constexpr int kRootSteps = 60;
+
 // Parameters: ar, br, at, bt, si (um, um/m, um, um/m, um).
 struct Observation {
   double d_m;
@@ -121,6 +131,104 @@ void CheckSpread(const std::vector<PointScatter>& points) {
   }
 }
 
+// Fisher scoring with Levenberg-Marquardt damping from `t`, parameter
+// `fixed` (or none: -1) held. Returns the smallest NLL found.
+double Minimise(const std::vector<Observation>& obs, int fixed, Vec5* t, int* iterations) {
+  double nll = NegativeLogLikelihood(*t, obs);
+  double damping = 1e-3;
+  Vec5 gradient;
+  Mat5 information;
+  int i = 0;
+  for (; i < kMaxIterations; ++i) {
+    Score(*t, obs, &gradient, &information);
+    if (fixed >= 0) {
+      gradient[fixed] = 0.0;
+      information.row(fixed).setZero();
+      information.col(fixed).setZero();
+      information(fixed, fixed) = 1.0;
+    }
+    Mat5 damped = information;
+    damped.diagonal() *= 1.0 + damping;
+    damped.diagonal().array() += 1e-12 * information.diagonal().maxCoeff();
+    const Vec5 next = *t - damped.ldlt().solve(gradient);
+    const double next_nll = NegativeLogLikelihood(next, obs);
+    if (next_nll <= nll) {
+      const bool done = nll - next_nll < kConvergedNll;
+      *t = next;
+      nll = next_nll;
+      damping = std::max(1e-6, damping / 10.0);
+      if (done) break;
+    } else {
+      damping *= 10.0;
+      if (damping > 1e12) break;
+    }
+  }
+  if (iterations) *iterations = i;
+  return nll;
+}
+
+// Where the profile NLL of parameter `i` rises `rise` above its minimum
+// `nll` at `best`, on the side `direction` (+1 or -1): bracketed by
+// doubling steps of `step`, then bisected. The in-situ term stops at 0
+// (the likelihood is even in it); a side that never rises is unbounded.
+double ProfileBound(const std::vector<Observation>& obs, const Vec5& best, double nll, int i,
+                    double step, double direction, double rise) {
+  Vec5 t = best;
+  const auto excess = [&](double value) {
+    // From the best fit and from each term's constant reversed (a + b d
+    // crossing zero is another branch of the likelihood).
+    double lowest = INFINITY;
+    // From the last point's solution (warm) and from the best fit, each
+    // also with either term's constant reversed.
+    const Vec5 from = t;
+    for (int start = 0; start < 6; ++start) {
+      Vec5 s = start < 3 ? from : best;
+      if (start % 3 > 0) s[2 * (start % 3 - 1)] = -s[2 * (start % 3 - 1)];
+      s[i] = value;
+      const double got = Minimise(obs, i, &s, nullptr);
+      if (got < lowest) {
+        lowest = got;
+        t = s;
+      }
+    }
+    return lowest - nll - rise;
+  };
+  double inside = best[i], outside = best[i];
+  double f_inside = -rise, f_outside = 0.0;
+  bool bracketed = false;
+  for (int k = 0; k < 40 && !bracketed; ++k) {
+    outside = best[i] + direction * step * std::ldexp(1.0, k);
+    if (i == 4 && outside < 0.0) outside = 0.0;  // the in-situ term is even
+    f_outside = excess(outside);
+    bracketed = f_outside > 0.0;
+    if (!bracketed) {
+      if (outside == 0.0 && i == 4) return 0.0;
+      inside = outside;
+      f_inside = f_outside;
+    }
+  }
+  if (!bracketed) return direction * INFINITY;
+  // Regula falsi, Illinois variant: superlinear, and the bracket holds.
+  int side = 0;
+  for (int k = 0; k < kRootSteps; ++k) {
+    const double x = outside - f_outside * (outside - inside) / (f_outside - f_inside);
+    const double f = excess(x);
+    if (std::abs(f) < kRootNll) return x;
+    if (f > 0.0) {
+      outside = x;
+      f_outside = f;
+      if (side == 1) f_inside *= 0.5;
+      side = 1;
+    } else {
+      inside = x;
+      f_inside = f;
+      if (side == -1) f_outside *= 0.5;
+      side = -1;
+    }
+  }
+  return 0.5 * (inside + outside);
+}
+
 }  // namespace
 
 std::vector<FixedPointMeasurements> ReadTrackerMeasurements(const std::string& path,
@@ -185,31 +293,24 @@ PointScatter ScatterOf(const FixedPointMeasurements& point) {
 TrackerNoiseFit FitTrackerNoise(const std::vector<PointScatter>& points, double z) {
   CheckSpread(points);
   const std::vector<Observation> obs = Observations(points);
-  Vec5 t = StartingPoint(obs);
-  double nll = NegativeLogLikelihood(t, obs);
-  double damping = 1e-3;
+  // From the start and from each term's constant reversed: a + b d crossing
+  // zero within the distances is another branch of the likelihood.
   TrackerNoiseFit fit;
-  Vec5 gradient;
-  Mat5 information;
-  for (fit.iterations = 0; fit.iterations < 200; ++fit.iterations) {
-    Score(t, obs, &gradient, &information);
-    Mat5 damped = information;
-    damped.diagonal() *= 1.0 + damping;
-    damped.diagonal().array() += 1e-12 * information.diagonal().maxCoeff();
-    const Vec5 step = damped.ldlt().solve(gradient);
-    const Vec5 next = t - step;
-    const double next_nll = NegativeLogLikelihood(next, obs);
-    if (next_nll <= nll) {
-      const bool done = nll - next_nll < 1e-12 * std::max(1.0, std::abs(nll));
-      t = next;
-      nll = next_nll;
-      damping = std::max(1e-6, damping / 10.0);
-      if (done) break;
-    } else {
-      damping *= 10.0;
-      if (damping > 1e12) break;
+  Vec5 t = StartingPoint(obs);
+  double nll = INFINITY;
+  for (int start = 0; start < 3; ++start) {
+    Vec5 s = StartingPoint(obs);
+    if (start > 0) s[2 * (start - 1)] = -s[2 * (start - 1)];
+    int iterations = 0;
+    const double got = Minimise(obs, -1, &s, &iterations);
+    fit.iterations += iterations;
+    if (got < nll) {
+      nll = got;
+      t = s;
     }
   }
+  Vec5 gradient;
+  Mat5 information;
   Score(t, obs, &gradient, &information);
   // The likelihood is even in (a, b) of each term and in si: the signs that
   // give positive sigmas over the measured distances.
@@ -232,9 +333,14 @@ TrackerNoiseFit FitTrackerNoise(const std::vector<PointScatter>& points, double 
   const Vec5 unscale = sign.cwiseProduct(scale);
   fit.covariance = unscale.asDiagonal() * lu.inverse() * unscale.asDiagonal();
   fit.z = z;
+  // Profile-likelihood intervals: the Wald ones (value +- z se) undercover
+  // where the constant and the in-situ term trade off along a curved ridge
+  // (their variances add).
   auto value = [&](int i) {
     const double se = std::sqrt(fit.covariance(i, i));
-    return FittedValue{t[i], se, t[i] - z * se, t[i] + z * se};
+    const double step = se > 0.0 ? se : 1e-6;
+    return FittedValue{t[i], se, ProfileBound(obs, t, nll, i, step, -1.0, 0.5 * z * z),
+                       ProfileBound(obs, t, nll, i, step, 1.0, 0.5 * z * z)};
   };
   fit.range_constant_um = value(0);
   fit.range_per_m_um = value(1);
