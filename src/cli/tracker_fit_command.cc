@@ -29,6 +29,8 @@ struct TrackerFitArguments {
 // A value with the decimals its uncertainty justifies (two significant
 // digits of the standard error).
 std::string AtUncertainty(double value, double standard_error) {
+  if (!std::isfinite(value)) return value > 0 ? "unbounded" : "-unbounded";
+  if (!std::isfinite(standard_error)) return FormatNumber(value);
   const double resolution = std::pow(10.0, -TwoSignificantDecimals(std::max(standard_error, 1e-9)));
   return FormatAtResolution(value, resolution);
 }
