@@ -44,7 +44,7 @@ TEST(Csv, ParserRejectsBrokenQuotes) {
     ParseCsv("a,b\n\"open,2\n", "broken.csv");
     FAIL() << "expected a CsvError";
   } catch (const CsvError& e) {
-    EXPECT_STREQ(e.what(), "broken.csv:2: unterminated quoted field");
+    EXPECT_STREQ(e.what(), "broken.csv:2:1: unterminated quoted field");
   }
   EXPECT_THROW(ParseCsv("\"x\"y,1\n", "f.csv"), CsvError);
 }
@@ -105,6 +105,28 @@ TEST(NumberFormat, GridPointsPrintAsTheDecimalsTheyStandFor) {
   EXPECT_EQ(FormatNumber(RoundToResolution(0.5 * (0.1625 + 0.175), 1e-4)), "0.1688");
   EXPECT_EQ(FormatNumber(RoundToResolution(1234.5678, 0.01)), "1234.57");
   EXPECT_EQ(RoundToSignificant(0.0, 12), 0.0);
+}
+
+// Another separator, and the column of each field (UTF-8 characters, not
+// bytes) for messages.
+TEST(Csv, SeparatorAndFieldColumns) {
+  const std::vector<CsvRow> rows = [] {
+    std::vector<CsvRow> out;
+    ParseCsvRows("a;\"b;c\";d\n\xC3\xA9t\xC3\xA9;1,5;\"x\"\"y\";z\n", "s.csv", ';',
+                 [&](CsvRow& row) { out.push_back(row); });
+    return out;
+  }();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].fields, (std::vector<std::string>{"a", "b;c", "d"}));
+  EXPECT_EQ(rows[0].columns, (std::vector<int>{1, 3, 9}));
+  EXPECT_EQ(rows[1].fields, (std::vector<std::string>{"\xC3\xA9t\xC3\xA9", "1,5", "x\"y", "z"}));
+  EXPECT_EQ(rows[1].columns, (std::vector<int>{1, 5, 9, 16}));
+  try {
+    ParseCsvRows("a;b\n1;\"2\"x\n", "s.csv", ';', [](CsvRow&) {});
+    FAIL() << "expected a CsvError";
+  } catch (const CsvError& e) {
+    EXPECT_STREQ(e.what(), "s.csv:2:6: text after a closing quote");
+  }
 }
 
 TEST(NumberFormat, AComparisonIsNeverContradictedByRounding) {

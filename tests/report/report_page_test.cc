@@ -95,7 +95,7 @@ TEST(CsvTableTest, ReadsByHeaderAndNamesTheLineOfABadRow) {
   EXPECT_EQ(message("a,b\n1,2\n3,4"),
             "f.csv:3: the file does not end with a line break (truncated?)");
   EXPECT_EQ(message(""), "f.csv: empty file, no header row");
-  EXPECT_EQ(message("a,b\n\"1,2\n"), "f.csv:2: unterminated quoted field");
+  EXPECT_EQ(message("a,b\n\"1,2\n"), "f.csv:2:1: unterminated quoted field");
   EXPECT_THROW(CsvTable("f.csv", "a\nx\n").Number(0, 0), InputError);
   EXPECT_FALSE(IsJsonNumber("nan"));
   EXPECT_FALSE(IsJsonNumber("1."));
