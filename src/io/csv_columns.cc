@@ -5,6 +5,7 @@
 
 #include "io/input_error.h"
 #include "io/number_format.h"
+#include "io/sha256.h"
 
 namespace posebudget {
 namespace {
@@ -70,6 +71,7 @@ CsvColumnTable::CsvColumnTable(const std::string& path, char separator,
   } catch (const CsvError& error) {
     throw InputError(error.what());
   }
+  sha256_ = Sha256Hex(text);
   if (LooksLikeYaml(path, text, separator)) {
     throw InputError(path + ":1:1: this looks like a YAML file, but a CSV table of " + what_rows +
                      " is expected here (a header row " + ListNames(required) + ", then one row " +

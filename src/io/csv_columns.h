@@ -24,6 +24,8 @@ class CsvColumnTable {
                  const std::vector<std::string>& optional, const std::string& what_rows);
 
   const std::string& path() const { return path_; }
+  // SHA-256 (hex) of the file as read, for a manifest.
+  const std::string& sha256() const { return sha256_; }
   std::size_t rows() const { return rows_.size(); }
   bool Has(const std::string& column) const { return Index(column) >= 0; }
   int Line(std::size_t row) const { return rows_[row].line; }
@@ -41,6 +43,7 @@ class CsvColumnTable {
  private:
   int Index(const std::string& column) const;
   std::string path_;
+  std::string sha256_;
   char separator_;
   std::vector<std::string> names_;
   std::vector<CsvRow> rows_;

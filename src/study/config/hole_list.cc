@@ -29,6 +29,15 @@ struct CsvListSettings {
   std::string units, normals;
 };
 
+// The file as opened and its digest, in the resolved study (the manifest).
+void RecordFile(const ConfigReader& m, const CsvColumnTable& t) {
+  if (ConfigNode* resolved = m.resolved()) {
+    resolved->Set("opened", ConfigNode::Scalar(t.path()));
+    resolved->Set("sha256", ConfigNode::Scalar(t.sha256()));
+    resolved->Set("rows", ConfigNode::Scalar(std::to_string(t.rows())));
+  }
+}
+
 // The path relative to the file that names it.
 std::string PathNextTo(const ConfigNode& node, const std::string& path) {
   namespace fs = std::filesystem;
@@ -129,6 +138,7 @@ std::vector<DrillHole> ReadDrillHoleCsv(const ConfigReader& parent, const std::s
     m.ReadOptionalMap("x_axis", [&](const ConfigReader& x) { project = ReadDirection(x, "project"); });
     const CsvColumnTable t(s.path, s.separator, {"id", "x", "y", "z", "nx", "ny", "nz"},
                            {"xx", "xy", "xz"}, "drill holes");
+    RecordFile(m, t);
     const bool given_x = t.Has("xx") || t.Has("xy") || t.Has("xz");
     if (given_x && !(t.Has("xx") && t.Has("xy") && t.Has("xz")))
       t.Fail(0, "", "an x-axis needs all three columns xx, xy, xz");
@@ -176,6 +186,7 @@ std::vector<ReferenceHole> ReadReferenceHoleCsv(const ConfigReader& parent, cons
     imported->surface_tolerance_mm = ReadSurfaceTolerance(m);
     const CsvColumnTable t(s.path, s.separator, {"id", "x", "y", "z", "nx", "ny", "nz"}, {},
                            "reference holes");
+    RecordFile(m, t);
     static const char* const kNormal[3] = {"nx", "ny", "nz"};
     std::unordered_map<std::string, int> first_line;
     std::vector<Vec3> points;
@@ -216,6 +227,7 @@ AsBuiltDeviations ReadAsBuiltCsv(const ConfigReader& parent, const std::string& 
     result.where = m.Node("csv")->mark.ToString();
     const CsvColumnTable t(s.path, s.separator, {"id", "dx", "dy", "dz"}, {},
                            "as-built reference hole deviations");
+    RecordFile(m, t);
     std::unordered_map<std::string, int> first_line;
     static const char* const kNames[3] = {"dx", "dy", "dz"};
     for (std::size_t row = 0; row < t.rows(); ++row) {
