@@ -149,11 +149,13 @@ double CsvColumnTable::Number(std::size_t row, const std::string& column) const 
   return value;
 }
 
-std::string CsvColumnTable::Where(std::size_t row, const std::string& column) const {
-  const CsvRow& r = rows_[row];
+int CsvColumnTable::Column(std::size_t row, const std::string& column) const {
   const int index = column.empty() ? 0 : Index(column);
-  return path_ + ":" + std::to_string(r.line) + ":" +
-         std::to_string(r.columns[static_cast<std::size_t>(std::max(0, index))]);
+  return rows_[row].columns[static_cast<std::size_t>(std::max(0, index))];
+}
+
+std::string CsvColumnTable::Where(std::size_t row, const std::string& column) const {
+  return path_ + ":" + std::to_string(rows_[row].line) + ":" + std::to_string(Column(row, column));
 }
 
 void CsvColumnTable::Fail(std::size_t row, const std::string& column,

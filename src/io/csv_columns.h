@@ -37,6 +37,7 @@ class CsvColumnTable {
   // "file:line:column" of a cell (of the row's first cell for an empty
   // column name).
   std::string Where(std::size_t row, const std::string& column) const;
+  int Column(std::size_t row, const std::string& column) const;
   [[noreturn]] void Fail(std::size_t row, const std::string& column,
                          const std::string& message) const;
 

@@ -120,6 +120,18 @@ TEST(HoleList, CsvReferenceHolesEqualTheYamlOnes) {
   }
 }
 
+// A hole the nominal cell cannot reach is warned about at its CSV row.
+TEST(HoleList, AnUnreachableHoleIsWarnedAboutAtItsRow) {
+  TempDirectory dir("hole_list");
+  const Study study = LoadIn(
+      dir, StudyText("drill_holes: {csv: holes.csv, units: mm, normals: into_skin}"),
+      std::string(kGoodHoles) + "FAR,0,6000,0,0,0,-1,0,-1,0\n");
+  ASSERT_FALSE(study.warnings.empty());
+  const StudyWarning& w = study.warnings.back();
+  EXPECT_EQ(w.mark.ToString(), (dir.path() / "holes.csv").string() + ":5:5") << w.message;
+  EXPECT_EQ(w.key, "workpiece.drill_holes[3]");
+}
+
 struct Malformed {
   std::string holes;     // the CSV
   std::string settings;  // the drill_holes map's keys after csv

@@ -1,6 +1,7 @@
 #include "study/config/hole_list.h"
 
 #include <filesystem>
+#include <memory>
 #include <unordered_map>
 
 #include "geometry/pose_math.h"
@@ -139,6 +140,7 @@ std::vector<DrillHole> ReadDrillHoleCsv(const ConfigReader& parent, const std::s
     const CsvColumnTable t(s.path, s.separator, {"id", "x", "y", "z", "nx", "ny", "nz"},
                            {"xx", "xy", "xz"}, "drill holes");
     RecordFile(m, t);
+    const auto file = std::make_shared<const std::string>(t.path());
     const bool given_x = t.Has("xx") || t.Has("xy") || t.Has("xz");
     if (given_x && !(t.Has("xx") && t.Has("xy") && t.Has("xz")))
       t.Fail(0, "", "an x-axis needs all three columns xx, xy, xz");
@@ -168,7 +170,7 @@ std::vector<DrillHole> ReadDrillHoleCsv(const ConfigReader& parent, const std::s
       hole.o_T_h = MakePose(FrameFromZAndApproximateX(z, x), position);
       holes.push_back(hole);
       points.push_back(position);
-      imported->where.push_back(t.Where(row, "x"));
+      imported->rows.push_back(SourceMark{file, t.Line(row), t.Column(row, "x")});
     }
     Summarise(key, s, points, imported);
   });
@@ -187,6 +189,7 @@ std::vector<ReferenceHole> ReadReferenceHoleCsv(const ConfigReader& parent, cons
     const CsvColumnTable t(s.path, s.separator, {"id", "x", "y", "z", "nx", "ny", "nz"}, {},
                            "reference holes");
     RecordFile(m, t);
+    const auto file = std::make_shared<const std::string>(t.path());
     static const char* const kNormal[3] = {"nx", "ny", "nz"};
     std::unordered_map<std::string, int> first_line;
     std::vector<Vec3> points;
@@ -197,7 +200,7 @@ std::vector<ReferenceHole> ReadReferenceHoleCsv(const ConfigReader& parent, cons
       hole.normal = ReadCsvDirection(t, row, kNormal, "normal (nx, ny, nz)");
       holes.push_back(hole);
       points.push_back(hole.position_mm);
-      imported->where.push_back(t.Where(row, "x"));
+      imported->rows.push_back(SourceMark{file, t.Line(row), t.Column(row, "x")});
     }
     Summarise(key, s, points, imported);
   });
@@ -207,11 +210,11 @@ std::vector<ReferenceHole> ReadReferenceHoleCsv(const ConfigReader& parent, cons
 
 void CheckHolesOnSurface(const WorkpieceSurface& surface, const ImportedHoleList& list,
                          const std::vector<Vec3>& positions_mm) {
-  for (std::size_t i = 0; i < positions_mm.size() && i < list.where.size(); ++i) {
+  for (std::size_t i = 0; i < positions_mm.size() && i < list.rows.size(); ++i) {
     double distance_mm = 0.0;
     surface.Coordinates(positions_mm[i], &distance_mm);
     if (std::abs(distance_mm) > list.surface_tolerance_mm) {
-      throw InputError(list.where[i] + ": the hole lies " + FormatAtResolution(distance_mm, 1e-3) +
+      throw InputError(list.rows[i].ToString() + ": the hole lies " + FormatAtResolution(distance_mm, 1e-3) +
                        " mm off the workpiece's surface, more than " + list.key +
                        ".surface_tolerance_mm (" + FormatNumber(list.surface_tolerance_mm) +
                        " mm)");

@@ -20,7 +20,7 @@ namespace posebudget {
 struct ImportedHoleList {
   std::string key;                 // "drill_holes"
   std::string path;                // the CSV file as opened
-  std::vector<std::string> where;  // "file:line:column" of each hole's row
+  std::vector<SourceMark> rows;  // where each hole's row is (its x column)
   double surface_tolerance_mm = 0.0;
   std::string summary;  // "drill_holes: 1000 holes from FILE (mm, into_skin), box ..."
 };

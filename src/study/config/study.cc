@@ -110,6 +110,7 @@ void CheckImportedHoles(Study& study, const std::vector<ImportedHoleList>& impor
       CheckHolesOnSurface(*study.workpiece_surface, list, positions);
     }
     study.input_notes.push_back(list.summary);
+    if (list.key == "drill_holes") study.drill_hole_rows = list.rows;
   }
 }
 
@@ -530,6 +531,7 @@ void CheckReachability(const Study& study, const InverseKinematics& ik, const Co
   if (unreachable.empty()) return;
   const ConfigNode* list = NodeAt(tree, {"workpiece", "drill_holes"});
   const auto mark_of = [&](std::size_t i) {
+    if (i < study.drill_hole_rows.size()) return study.drill_hole_rows[i];  // a CSV row
     return list && i < list->items.size() ? list->items[i].mark : SourceMark{};
   };
   const std::string key = "workpiece.drill_holes";

@@ -157,6 +157,9 @@ struct Study {
   // What was read from imported files (hole lists from CSV: count, bounding
   // box, units; as-built deviations), one line each, for `validate`.
   std::vector<std::string> input_notes;
+  // Where each drill hole's row is, when they come from a CSV file (for
+  // warnings about a hole: its row, not the workpiece key).
+  std::vector<SourceMark> drill_hole_rows;
 
   // Every value read, defaults filled in: the manifest's "resolved study".
   ConfigNode resolved;
