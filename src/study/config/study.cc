@@ -8,6 +8,7 @@
 #include "io/number_format.h"
 #include "simulation/sample_simulator.h"
 #include "statistics/exact_moments.h"
+#include "study/config/hole_list.h"
 #include "study/config/piece_configs.h"
 #include "study/config/robot_config.h"
 
@@ -34,6 +35,12 @@ ConfigNode LoadPiece(const ConfigReader& study, const std::string& key, const fs
   if (!node) study.Fail(key, "missing required piece (a file path or a map)");
   auto load = [&](const ConfigNode& path_node, const std::string& key_path) {
     const std::string path = (directory / path_node.scalar).lexically_normal().string();
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
+      throw ConfigError(path_node.mark, key_path,
+                        "names a CSV file (" + path +
+                            "), but a piece is a YAML file; a CSV hole list goes in the "
+                            "workpiece, as drill_holes: {csv: FILE} or reference_holes: {csv: FILE}");
+    }
     // Read here, not by LoadConfigFile, so that a file that cannot be read
     // is reported at the key that names it, with the reason.
     std::string content, problem;
@@ -84,6 +91,26 @@ void CheckPlanAgainstEndEffector(const ConfigReader& cell_reader, const CellDesi
     cell_reader.Fail("calibration", "calibration.flange.jog_target: the end effector has only " +
                                         std::to_string(cell.end_effector.targets_mm.cols()) +
                                         " targets (0-based index)");
+  }
+}
+
+// Imported hole lists: on the workpiece's surface (when it has one), and
+// what was read, for `validate`.
+void CheckImportedHoles(Study& study, const std::vector<ImportedHoleList>& imported) {
+  for (const ImportedHoleList& list : imported) {
+    if (study.workpiece_surface) {
+      std::vector<Vec3> positions;
+      if (list.key == "drill_holes") {
+        for (const DrillHole& h : study.cell.workpiece.drill_holes)
+          positions.push_back(h.o_T_h.translation());
+      } else {
+        for (const ReferenceHole& h : study.cell.workpiece.reference_holes)
+          positions.push_back(h.position_mm);
+      }
+      CheckHolesOnSurface(*study.workpiece_surface, list, positions);
+    }
+    study.input_notes.push_back(list.summary);
+    if (list.key == "drill_holes") study.drill_hole_rows = list.rows;
   }
 }
 
@@ -516,6 +543,7 @@ void CheckReachability(const Study& study, const InverseKinematics& ik, const Co
   if (unreachable.empty()) return;
   const ConfigNode* list = NodeAt(tree, {"workpiece", "drill_holes"});
   const auto mark_of = [&](std::size_t i) {
+    if (i < study.drill_hole_rows.size()) return study.drill_hole_rows[i];  // a CSV row
     return list && i < list->items.size() ? list->items[i].mark : SourceMark{};
   };
   const std::string key = "workpiece.drill_holes";
@@ -566,6 +594,18 @@ void ReadStudySection(const ConfigReader& top, Study* study) {
   });
 }
 
+// As-built reference holes: the measured deviations replace the sampled
+// reference-hole error, and the inputs say so.
+void ApplyAsBuiltReferenceHoles(const AsBuiltDeviations& as_built, Study* study) {
+  ApplyAsBuilt(as_built, &study->cell.workpiece.reference_holes);
+  study->input_notes.push_back(
+      "reference-hole error: as built, measured deviations of " +
+      std::to_string(as_built.holes.size()) + " holes from " + as_built.path +
+      (study->sources[static_cast<int>(ErrorSource::kReferenceHoles)]
+           ? " (fixed, not sampled)"
+           : " (read, but errors.reference_holes is not enabled)"));
+}
+
 // The pieces: robot, tracker, end effector, workpiece, cell and errors,
 // each a file of its own (or inline), recorded in study->resolved. Returns
 // the robot's inverse kinematics, which the cell's plan is checked with.
@@ -591,8 +631,10 @@ InverseKinematics ReadPieces(const ConfigReader& top, Study* study) {
   piece("end_effector",
         [&](const ConfigReader& r) { study->cell.end_effector = ReadEndEffector(r); });
   piece("workpiece", [&](const ConfigReader& r) {
-    study->cell.workpiece = ReadWorkpiece(r);
+    std::vector<ImportedHoleList> imported;
+    study->cell.workpiece = ReadWorkpiece(r, &imported);
     study->workpiece_surface = ReadWorkpieceSurface(r, study->cell.workpiece);
+    CheckImportedHoles(*study, imported);
   });
   piece("cell", [&](const ConfigReader& r) {
     ReadCellLayout(r, &study->cell);
@@ -602,7 +644,9 @@ InverseKinematics ReadPieces(const ConfigReader& top, Study* study) {
     if (!error.empty()) r.Fail("calibration", error);
   });
   piece("errors", [&](const ConfigReader& r) {
-    study->errors = ReadErrorModel(r, &study->sources);
+    AsBuiltDeviations as_built;
+    study->errors = ReadErrorModel(r, &study->sources, &as_built);
+    if (!as_built.path.empty()) ApplyAsBuiltReferenceHoles(as_built, study);
     const double in_situ = study->errors.tracker.in_situ_sigma_mm;
     study->errors.tracker = tracker.noise;
     study->errors.tracker.in_situ_sigma_mm = in_situ;
