@@ -142,6 +142,9 @@ TrackerClass ReadTrackerClass(const ConfigReader& r) {
   TrackerClass tracker;
   tracker.name = r.String("name");
   tracker.source = r.String("source", "");
+  // The standard the MPE figures are stated under (ISO 10360-10 or ASME
+  // B89.4.19 and its year); both define MPEs as bounds on test errors.
+  tracker.standard = r.String("standard", "");
   r.ReadMap("noise", [&](const ConfigReader& n) {
     const std::string given_as = n.Choice("given_as", {"mpe", "sigma"});
     if (given_as != "mpe" && n.Has("sigma_per_mpe")) {

@@ -42,6 +42,7 @@ Vec3 ReadPoint(const ConfigReader& parent, const std::string& key);
 struct TrackerClass {
   std::string name;
   std::string source;
+  std::string standard;  // e.g. "ISO 10360-10:2021", "ASME B89.4.19-2006"
   TrackerNoise noise;
 };
 TrackerClass ReadTrackerClass(const ConfigReader& reader);

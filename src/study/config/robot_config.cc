@@ -50,8 +50,11 @@ RobotPreset ReadRobotPreset(const ConfigReader& r) {
       j.Fail("max_deg", "must be greater than min_deg");
     }
   });
-  Pose flange_offset = Pose::Identity();
+  Pose flange_offset = Pose::Identity(), base_offset = Pose::Identity();
   r.ReadOptionalMap("flange_offset", [&](const ConfigReader& f) { flange_offset = ReadPose(f); });
+  // A constant frame between the robot base B and the first DH frame (e.g.
+  // Rx(180) when joint 1 turns about -z, to keep the source's joint signs).
+  r.ReadOptionalMap("base_offset", [&](const ConfigReader& b) { base_offset = ReadPose(b); });
   if (convention == "dh") {
     preset.model.name = name;
     preset.model.links = dh;
@@ -60,6 +63,8 @@ RobotPreset ReadRobotPreset(const ConfigReader& r) {
   } else {
     preset.model = FromModifiedDh(name, mdh, limits, flange_offset);
   }
+  preset.model.base_offset = base_offset * preset.model.base_offset;
+  preset.repeatability_rp_mm = r.Number("repeatability_rp_mm", 0.0, Within(kMaxErrorMm, AtLeast(0)));
   const std::vector<double> home = r.Numbers("home_deg", kRobotJoints, angle);
   for (int i = 0; i < kRobotJoints; ++i) preset.home[i] = DegToRad(home[i]);
   const int outside = preset.model.FirstJointOutsideLimits(preset.home);

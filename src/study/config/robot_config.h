@@ -11,6 +11,10 @@ struct RobotPreset {
   KinematicModel model;
   Joints home = Joints::Zero();  // a typical working configuration; the IK seed
   std::string source;            // where the numbers come from
+  // ISO 9283 pose repeatability RP from the data sheet (0: not given). For
+  // reference (cell generation reports it); the error model takes its own
+  // errors.robot_repeatability.rp_mm.
+  double repeatability_rp_mm = 0.0;
 };
 
 // Reads a robot map (the root of a configs/robots file). Throws ConfigError.
