@@ -3,6 +3,7 @@
 target_sources(posebudget_core PRIVATE
   study_runner.cc
   study_types.cc
+  config/cell_generation.cc
   config/layout_optimisation_settings.cc
   config/piece_configs.cc
   config/plausibility.cc

@@ -8,6 +8,7 @@
 #include "io/number_format.h"
 #include "simulation/sample_simulator.h"
 #include "statistics/exact_moments.h"
+#include "study/config/cell_generation.h"
 #include "study/config/piece_configs.h"
 #include "study/config/robot_config.h"
 
@@ -581,11 +582,19 @@ Study ReadStudy(const StudyTree& source) {
     study.workpiece_surface = ReadWorkpieceSurface(r, study.cell.workpiece);
   });
   piece("cell", [&](const ConfigReader& r) {
-    ReadCellLayout(r, &study.cell);
-    CheckPlanAgainstEndEffector(r, study.cell);
-    std::string error;
-    PlanMoves(study.cell, *ik, &error);
-    if (!error.empty()) r.Fail("calibration", error);
+    auto read = [&](const ConfigReader& cell) {
+      ReadCellLayout(cell, &study.cell);
+      CheckPlanAgainstEndEffector(cell, study.cell);
+      std::string error;
+      PlanMoves(study.cell, *ik, &error);
+      if (!error.empty()) cell.Fail("calibration", error);
+    };
+    if (!IsGeneratedCell(r)) return read(r);
+    // cell.generate: the cell map made from the pieces, read like a written one.
+    study.generated_cell = GenerateCellConfig(r, study.cell, *ik, &study.cell_summary);
+    const ConfigReader generated(*study.generated_cell, "cell", r.resolved());
+    read(generated);
+    generated.Finish();
   });
   piece("errors", [&](const ConfigReader& r) {
     study.errors = ReadErrorModel(r, &study.sources);

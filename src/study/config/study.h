@@ -155,6 +155,11 @@ struct Study {
   // simulated and reported as unreachable). `--strict` makes them errors.
   std::vector<StudyWarning> warnings;
 
+  // cell: {generate: ...}: the cell map generated (what validate
+  // --write-cell writes, to pin it) and what was chosen, for validate.
+  std::optional<ConfigNode> generated_cell;
+  std::string cell_summary;
+
   // Every value read, defaults filled in: the manifest's "resolved study".
   ConfigNode resolved;
   // What it was read from, for variants.

@@ -1,0 +1,1 @@
+target_sources(posebudget_core PRIVATE cell_plan.cc)

@@ -1,0 +1,132 @@
+// cell: {generate: ...} (planning/cell_plan.h): for every preset robot a
+// generated cell calibrates with the zero-error chain exact to 1e-9 mm;
+// the pinned YAML (validate --write-cell) reads back to the same cell; a
+// plan that cannot be made (holes out of reach, measurements occluded)
+// exits 2 naming them, before any work.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "planning/cell_plan.h"
+#include "simulation/sample_simulator.h"
+#include "study/config/study.h"
+#include "support/expect_eigen.h"
+#include "support/run_command.h"
+
+namespace posebudget {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunPosebudget;
+using testing::WriteWholeFile;
+
+const std::string kConfigs = std::string(POSEBUDGET_SOURCE_DIR) + "/configs/";
+// The chain's promise on exact data (see tests/simulation/zero_error_chain_test.cc).
+constexpr double kExactMm = 1e-9;
+constexpr double kExactRad = 1e-9;
+constexpr double kExactDeg = kExactRad * 180.0 / M_PI;
+
+std::string StudyText(const std::string& robot, const std::string& generate,
+                      const std::string& cell_file = "") {
+  return "study: {name: generated_cell, samples: 10}\n"
+         "robot: " + kConfigs + "robots/" + robot + ".yaml\n"
+         "tracker: " + kConfigs + "trackers/leica_at960.yaml\n"
+         "end_effector: " + kConfigs + "end_effectors/compact_drilling_end_effector.yaml\n"
+         "workpiece: " + kConfigs + "workpieces/wing_panel.yaml\n" +
+         (cell_file.empty() ? "cell:\n  name: generated\n  generate:\n" + generate
+                            : "cell: " + cell_file + "\n") +
+         "errors: " + kConfigs + "errors/all_off.yaml\n";
+}
+
+class CellGenerationTest : public ::testing::Test {
+ protected:
+  Study Load(const std::string& text) {
+    WriteWholeFile(dir_ / "study.yaml", text);
+    return LoadStudy((dir_ / "study.yaml").string());
+  }
+  testing::TempDirectory temp_{"posebudget"};
+  const fs::path dir_ = temp_.path();
+};
+
+void ExpectExactChain(const Study& study, const std::string& what) {
+  const InverseKinematics ik = MakeInverseKinematics(study);
+  SampleSimulator simulator(study.cell, ErrorModel{}, AllSourcesOff(), CompensationSettings{}, ik);
+  SampleResult result;
+  simulator.Run(SampleAddress::ForSample(3, 0), &result);
+  ASSERT_TRUE(result.calibrated) << what << ": " << result.failure;
+  const ControllerKnowledge& c = simulator.controller();
+  EXPECT_POSE_NEAR(c.f_T_t, simulator.truth().f_T_t, kExactMm, kExactRad) << what;
+  EXPECT_POSE_NEAR(c.w_T_b, study.cell.w_T_b, kExactMm, kExactRad) << what;
+  EXPECT_POSE_NEAR(c.w_T_o.transform, study.cell.w_T_o, kExactMm, kExactRad) << what;
+  ASSERT_EQ(result.holes.size(), study.cell.workpiece.drill_holes.size());
+  for (const HoleOutcome& hole : result.holes) {
+    EXPECT_EQ(hole.state, HoleState::kConverged) << what;
+    EXPECT_LT(hole.compensated.position_3d_mm, kExactMm) << what;
+    EXPECT_LT(hole.compensated.rotation_deg, kExactDeg) << what;
+  }
+}
+
+TEST_F(CellGenerationTest, AGeneratedPlanCalibratesEachPresetRobotsCellExactly) {
+  for (const std::string robot :
+       {"kuka_kr210_r2700", "kuka_kr500_r2830", "abb_irb6700_235_265", "fanuc_m900ib_700"}) {
+    const Study study = Load(StudyText(robot, "    placement: {in_front: {}}\n"));
+    ASSERT_TRUE(study.generated_cell) << robot;
+    EXPECT_EQ(study.cell.plan.base_configurations.size(), 10u) << robot;
+    EXPECT_NE(study.cell_summary.find("condition number"), std::string::npos);
+    ExpectExactChain(study, robot);
+  }
+}
+
+TEST_F(CellGenerationTest, TheWrittenCellPinsTheGeneratedOne) {
+  const std::string generate =
+      "    placement: {in_front: {distance_mm: 2500, height_mm: 1300}}\n"
+      "    base_configurations: 6\n";
+  WriteWholeFile(dir_ / "study.yaml", StudyText("kuka_kr210_r2700", generate));
+  const testing::CommandResult result = RunPosebudget(
+      "validate study.yaml --write-cell pinned.yaml", dir_.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("cell generated"), std::string::npos) << result.out;
+  const Study generated = Load(StudyText("kuka_kr210_r2700", generate));
+  const Study pinned = Load(StudyText("kuka_kr210_r2700", "", (dir_ / "pinned.yaml").string()));
+  EXPECT_FALSE(pinned.generated_cell);
+  // Read back from the same text: identical, bit for bit.
+  EXPECT_TRUE(pinned.cell.w_T_o.matrix() == generated.cell.w_T_o.matrix());
+  EXPECT_TRUE(pinned.cell.stations[0].w_T_l.matrix() == generated.cell.stations[0].w_T_l.matrix());
+  ASSERT_EQ(pinned.cell.plan.base_configurations.size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_TRUE(pinned.cell.plan.base_configurations[k] == generated.cell.plan.base_configurations[k]);
+  }
+  EXPECT_TRUE(pinned.cell.robot_home == generated.cell.robot_home);
+  // The panel 2.5 m out along base x, its centre hole 1.3 m up.
+  EXPECT_NEAR(generated.cell.w_T_o.translation().x(), 2500.0, 100.0);
+  ExpectExactChain(pinned, "pinned");
+}
+
+TEST_F(CellGenerationTest, HolesOutOfReachExitTwoNamingThem) {
+  testing::ExpectStudyRejected(
+      dir_,
+      StudyText("kuka_kr210_r2700",
+                "    placement: {in_front: {distance_mm: 3100, height_mm: 1300}}\n"),
+      {"study.yaml:9:5: cell.generate", "2 of 55 are out of reach", "(S1-01, S1-11)"});
+}
+
+TEST_F(CellGenerationTest, AStationBehindThePanelExitsTwoNamingTheOccludedMeasurements) {
+  testing::ExpectStudyRejected(
+      dir_,
+      StudyText("kuka_kr210_r2700",
+                "    placement: {in_front: {distance_mm: 2500, height_mm: 1300}}\n"
+                "    station: {pose: {x_mm: 6000, y_mm: 0, z_mm: 1300, rz_deg: 180}}\n"),
+      {"cell.generate", "the tracker station given does not see", "occluded", "ERS point E1"});
+}
+
+TEST(CellPlan, SegmentHitsSphereOnlyThroughIt) {
+  const Vec3 a(0, 0, 0), b(1000, 0, 0);
+  EXPECT_TRUE(SegmentHitsSphere(a, b, Vec3(500, 99, 0), 100));
+  EXPECT_FALSE(SegmentHitsSphere(a, b, Vec3(500, 101, 0), 100));
+  EXPECT_FALSE(SegmentHitsSphere(a, b, Vec3(1150, 0, 0), 100));   // beyond the end
+  EXPECT_FALSE(SegmentHitsSphere(a, b, Vec3(990, 0, 0), 100));    // contains the target
+}
+
+}  // namespace
+}  // namespace posebudget
