@@ -154,6 +154,9 @@ struct Study {
   // the nominal robot cannot reach through the nominal frames (they are
   // simulated and reported as unreachable). `--strict` makes them errors.
   std::vector<StudyWarning> warnings;
+  // What was read from imported files (hole lists from CSV: count, bounding
+  // box, units; as-built deviations), one line each, for `validate`.
+  std::vector<std::string> input_notes;
 
   // cell: {generate: ...}: the cell map generated (what validate
   // --write-cell writes, to pin it) and what was chosen, for validate.
