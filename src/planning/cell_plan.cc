@@ -156,7 +156,14 @@ struct Sight {
   bool on_panel = false;  // a reference hole: must face the tracker
   Vec3 facing = Vec3::Zero();
   std::string label;
+  int group = 0;  // the calibration step that measures it (StepGroup)
 };
+
+// Who measures what: each step is measured from one station, and every
+// station measures the ERS points (its station transfer).
+enum StepGroup { kErsGroup, kToolGroup, kBaseGroup, kWorkpieceGroup, kDrillingGroup, kGroups };
+const char* const kGroupNames[kGroups] = {"ERS points", "tool and flange calibration",
+                                          "base calibration", "reference holes", "drilling"};
 
 double JointMargin(const KinematicModel& robot, const Joints& q) {
   double margin = 1.0;
@@ -174,6 +181,14 @@ double Reach(const KinematicModel& robot) {
   return std::abs(l[0].a_mm) + std::abs(l[1].a_mm) + std::hypot(l[2].a_mm, l[3].d_mm) +
          std::abs(l[5].d_mm);
 }
+
+// What one candidate station sees: per step group, whether all of it (the
+// base group: at least K candidates) and the largest range.
+struct Coverage {
+  bool seen[kGroups] = {true, true, true, true, true};
+  double range_mm[kGroups] = {0, 0, 0, 0, 0};
+  std::size_t sights_seen = 0;
+};
 
 class Generator {
  public:
@@ -212,7 +227,10 @@ class Generator {
     }
     return true;
   }
+  Coverage Cover(const Vec3& station, const std::vector<Sight>& sights) const;
   bool ChooseStation();
+  bool FailStation(const std::vector<Pose>& candidates, const std::vector<Coverage>& cover,
+                   const std::vector<Sight>& sights);
   void ChooseBaseConfigurations();
   void MakeErs();
   int AddPose(const Joints& q) {
@@ -415,14 +433,20 @@ std::vector<Sight> Generator::MandatorySights() {
     }
     return pose;
   };
+  auto stamp = [&](std::size_t from, int group) {
+    for (std::size_t k = from; k < sights.size(); ++k) sights[k].group = group;
+  };
   const int calibration = add_targets(c.plan.calibration_q, "the calibration pose");
   const Pose w_T_f = c.w_T_b * robot().Forward(c.plan.calibration_q);
   sights.push_back({w_T_f * c.end_effector.SpindleNose(), calibration, false, Vec3::Zero(),
                     "the calibration pose, gauge cylinder"});
+  std::size_t from = sights.size();
   for (Eigen::Index j = 0; j < c.ers_mm.cols(); ++j) {
     sights.push_back({c.ers_mm.col(j), calibration, false, Vec3::Zero(),
                       "ERS point " + c.ers_ids[static_cast<std::size_t>(j)]});
   }
+  stamp(from, kErsGroup);
+  from = sights.size();
   std::string error;
   const PlannedMoves moves = PlanMoves(c, ik_, &error);
   const Vec3 jog_target = targets.col(c.plan.jog_target);
@@ -438,13 +462,18 @@ std::vector<Sight> Generator::MandatorySights() {
   for (std::size_t k = 0; k < moves.rotations.size(); ++k) {
     add_move(moves.rotations[k], "flange rotation " + std::to_string(k + 1));
   }
+  stamp(from, kToolGroup);
+  from = sights.size();
   const Vec3 n = c.w_T_o.linear() * shape_.n;
   for (const ReferenceHole& h : c.workpiece.reference_holes) {
     sights.push_back({c.w_T_o * h.position_mm, -1, true, n, "reference hole " + h.id});
   }
+  stamp(from, kWorkpieceGroup);
+  from = sights.size();
   for (std::size_t i = 0; i < hole_q_.size(); ++i) {
     add_targets(hole_q_[i], "drill hole " + c.workpiece.drill_holes[i].id);
   }
+  stamp(from, kDrillingGroup);
   return sights;
 }
 
@@ -509,6 +538,25 @@ std::vector<Pose> StationCandidates(const Vec3& centre, const Vec3& outward) {
   return candidates;
 }
 
+Coverage Generator::Cover(const Vec3& p, const std::vector<Sight>& sights) const {
+  Coverage c;
+  for (const Sight& sight : sights) {
+    if (!Seen(p, sight)) {
+      c.seen[sight.group] = false;
+      continue;
+    }
+    ++c.sights_seen;
+    c.range_mm[sight.group] = std::max(c.range_mm[sight.group], (sight.point - p).norm());
+  }
+  int base_seen = 0;
+  for (std::size_t k = 0; k < base_q_.size(); ++k) base_seen += BaseSeen(p, k) ? 1 : 0;
+  c.seen[kBaseGroup] = base_seen >= spec_.base_configurations;
+  return c;
+}
+
+// The best single station, or with spec_.stations == 2 the best pair, each
+// seeing the ERS points, every step group given to a station that sees it
+// (the nearer of two); cost: the largest range of any measurement.
 bool Generator::ChooseStation() {
   const std::vector<Sight> sights = MandatorySights();
   const Vec3 centre = out_.cell.w_T_o * shape_.centre;
@@ -516,51 +564,86 @@ bool Generator::ChooseStation() {
       spec_.station_w_T_l ? std::vector<Pose>{*spec_.station_w_T_l}
                           : StationCandidates(centre, out_.cell.w_T_o.linear() * shape_.n);
   out_.station_generated = !spec_.station_w_T_l;
-  const int k_needed = spec_.base_configurations;
-  double best_range = 1e300;
-  std::size_t best_seen = 0, best_index = 0;
-  int chosen = -1;
-  for (std::size_t s = 0; s < candidates.size(); ++s) {
-    const Vec3 p = candidates[s].translation();
-    std::size_t seen = 0;
-    double max_range = 0.0;
-    for (const Sight& sight : sights) {
-      if (Seen(p, sight)) ++seen, max_range = std::max(max_range, (sight.point - p).norm());
+  std::vector<Coverage> cover;
+  for (const Pose& c : candidates) cover.push_back(Cover(c.translation(), sights));
+  const std::size_t pairs = spec_.stations == 2 ? candidates.size() : 1;
+  double best = 1e300;
+  std::size_t best_a = 0, best_b = 0;
+  int group_station[kGroups] = {};
+  bool found = false;
+  for (std::size_t a = 0; a < candidates.size(); ++a) {
+    for (std::size_t b = spec_.stations == 2 ? a + 1 : a; b < std::max(a + 1, pairs); ++b) {
+      const Coverage& ca = cover[a];
+      const Coverage& cb = cover[b];
+      if (!ca.seen[kErsGroup] || !cb.seen[kErsGroup]) continue;
+      double cost = std::max(ca.range_mm[kErsGroup], cb.range_mm[kErsGroup]);
+      int assign[kGroups] = {};
+      bool ok = true;
+      for (int g = kToolGroup; g < kGroups && ok; ++g) {
+        const bool in_a = ca.seen[g], in_b = cb.seen[g];
+        ok = in_a || in_b;
+        assign[g] = in_a && (!in_b || ca.range_mm[g] <= cb.range_mm[g]) ? 0 : 1;
+        cost = std::max(cost, (assign[g] == 0 ? ca : cb).range_mm[g]);
+      }
+      if (!ok || cost >= best) continue;
+      best = cost, best_a = a, best_b = b, found = true;
+      std::copy(assign, assign + kGroups, group_station);
     }
-    if (seen > best_seen) best_seen = seen, best_index = s;
-    if (seen < sights.size()) continue;
-    int base_seen = 0;
-    for (std::size_t k = 0; k < base_q_.size(); ++k) base_seen += BaseSeen(p, k) ? 1 : 0;
-    if (base_seen < k_needed || max_range >= best_range) continue;
-    best_range = max_range;
-    chosen = static_cast<int>(s);
   }
-  if (chosen < 0) {
-    const Vec3 p = candidates[best_index].translation();
-    std::vector<std::string> occluded;
-    for (const Sight& sight : sights) {
-      if (!Seen(p, sight)) occluded.push_back(sight.label);
-    }
-    std::string list;
-    for (std::size_t k = 0; k < occluded.size() && k < 6; ++k) list += (k ? "; " : "") + occluded[k];
-    if (occluded.size() > 6) list += "; ... (" + std::to_string(occluded.size()) + " in all)";
-    out_.error = std::string(spec_.station_w_T_l ? "the tracker station given"
-                                                 : "no candidate tracker station") +
-                 (occluded.empty() ? " sees fewer than " + std::to_string(k_needed) +
-                                         " base configurations of the candidates"
-                                   : " does not see every measurement: occluded (by the panel, "
-                                     "the robot's links, or closer than 1 m): " + list);
-    return false;
-  }
-  out_.cell.stations = {TrackerStation{"L1", candidates[static_cast<std::size_t>(chosen)]}};
-  const Vec3 p = candidates[static_cast<std::size_t>(chosen)].translation();
-  out_.max_range_mm = 0.0, out_.min_range_mm = 1e300;
+  if (!found) return FailStation(candidates, cover, sights);
+  out_.cell.stations = {TrackerStation{"L1", candidates[best_a]}};
+  if (best_b != best_a) out_.cell.stations.push_back(TrackerStation{"L2", candidates[best_b]});
+  CalibrationPlan& plan = out_.cell.plan;
+  plan.tool_station = group_station[kToolGroup];
+  plan.base_station = group_station[kBaseGroup];
+  plan.workpiece_station = group_station[kWorkpieceGroup];
+  plan.drilling_station = group_station[kDrillingGroup];
+  out_.max_range_mm = best;
+  out_.min_range_mm = 1e300;
   for (const Sight& sight : sights) {
-    const double d = (sight.point - p).norm();
-    out_.max_range_mm = std::max(out_.max_range_mm, d);
-    out_.min_range_mm = std::min(out_.min_range_mm, d);
+    const Vec3 p = out_.cell.stations[sight.group == kErsGroup
+                                          ? 0
+                                          : static_cast<std::size_t>(group_station[sight.group])]
+                       .w_T_l.translation();
+    out_.min_range_mm = std::min(out_.min_range_mm, (sight.point - p).norm());
   }
   return true;
+}
+
+// Why no station (pair) does: the occluded measurements of the candidate
+// that sees the most.
+bool Generator::FailStation(const std::vector<Pose>& candidates, const std::vector<Coverage>& cover,
+                            const std::vector<Sight>& sights) {
+  std::size_t best = 0;
+  for (std::size_t s = 0; s < cover.size(); ++s) {
+    if (cover[s].sights_seen > cover[best].sights_seen) best = s;
+  }
+  const Vec3 p = candidates[best].translation();
+  std::vector<std::string> occluded;
+  for (const Sight& sight : sights) {
+    if (!Seen(p, sight)) occluded.push_back(sight.label);
+  }
+  std::string list;
+  for (std::size_t k = 0; k < occluded.size() && k < 6; ++k) list += (k ? "; " : "") + occluded[k];
+  if (occluded.size() > 6) list += "; ... (" + std::to_string(occluded.size()) + " in all)";
+  const std::string what =
+      occluded.empty()
+          ? " sees every measurement and " + std::to_string(spec_.base_configurations) +
+                " base configurations of the candidates"
+          : " sees every measurement: occluded (by the panel, the robot's links, or closer than "
+            "1 m) from the best candidate: " + list;
+  if (spec_.station_w_T_l) {
+    out_.error = "the tracker station given does not see every measurement" +
+                 (occluded.empty() ? std::string(" (too few base configurations in sight)")
+                                   : ": occluded (by the panel, the robot's links, or closer than "
+                                     "1 m): " + list);
+  } else if (spec_.stations == 2) {
+    out_.error = "no pair of candidate tracker stations" + what;
+  } else {
+    out_.error = "no candidate tracker station" + what +
+                 " (with generate.stations: 2 the steps may be split between two stations)";
+  }
+  return false;
 }
 
 // The rotational normal matrix of a rigid fit to these points.
@@ -576,7 +659,8 @@ Mat3 RotationalInformation(const std::vector<Vec3>& points) {
 }
 
 void Generator::ChooseBaseConfigurations() {
-  const Vec3 station = out_.cell.stations[0].w_T_l.translation();
+  const Vec3 station =
+      out_.cell.stations[static_cast<std::size_t>(out_.cell.plan.base_station)].w_T_l.translation();
   std::vector<std::size_t> pool;
   for (std::size_t k = 0; k < base_q_.size(); ++k) {
     if (BaseSeen(station, k)) pool.push_back(k);
@@ -615,8 +699,6 @@ CellGeneration Generator::Run() {
   MakeErs();
   if (!ChooseStation()) return out_;
   ChooseBaseConfigurations();
-  CalibrationPlan& plan = out_.cell.plan;
-  plan.tool_station = plan.base_station = plan.workpiece_station = plan.drilling_station = 0;
   return out_;
 }
 
@@ -654,12 +736,19 @@ std::string CellGeneration::Summary() const {
   s << "  base: " << cell.plan.base_configurations.size() << " configurations of "
     << base_candidates << " reachable and seen, D-optimal; condition number of the base fit's "
     << "rotational normal matrix " << base_fit_condition << "\n";
+  s.precision(0);
+  for (const TrackerStation& station : cell.stations) {
+    const Vec3 p = station.w_T_l.translation();
+    s << "  tracker station " << station.id << (station_generated ? " (chosen)" : " (given)")
+      << " at (" << p.x() << ", " << p.y() << ", " << p.z() << ") mm\n";
+  }
+  const CalibrationPlan& p = cell.plan;
   if (!cell.stations.empty()) {
-    const Vec3 p = cell.stations[0].w_T_l.translation();
-    s.precision(0);
-    s << "  tracker station " << cell.stations[0].id << (station_generated ? " (chosen)" : " (given)")
-      << " at (" << p.x() << ", " << p.y() << ", " << p.z() << ") mm; ranges " << min_range_mm
-      << " to " << max_range_mm << " mm; every measurement in sight\n";
+    auto id = [&](int k) { return cell.stations[static_cast<std::size_t>(k)].id; };
+    s << "  measured from: tool and flange " << id(p.tool_station) << ", base "
+      << id(p.base_station) << ", reference holes " << id(p.workpiece_station) << ", drilling "
+      << id(p.drilling_station) << "; ranges " << min_range_mm << " to " << max_range_mm
+      << " mm; every measurement in sight\n";
   }
   return s.str();
 }

@@ -21,7 +21,10 @@
 //   choice). Its condition number is reported;
 // - tracker station (unless given): on arcs beside the panel on the robot's
 //   side, the candidate that sees every measurement with the smallest
-//   largest range (at least kMinTrackerRangeMm to every point).
+//   largest range (at least kMinTrackerRangeMm to every point); or, with
+//   stations: 2, the pair whose stations both see the ERS points and
+//   between them every step (tool and flange, base, reference holes,
+//   drilling), each step measured from one station that sees all of it.
 // Line of sight: the segment tracker -> point must not cross the panel
 // (a rectangle over the holes in their mean plane, at its most outward
 // point) nor pass through a sphere on the robot's links (spheres every
@@ -56,6 +59,9 @@ struct CellGenerationSpec {
   double standoff_mm = 250.0;         // calibration pose: tool back from the central hole
   double link_radius_mm = 100.0;      // spheres on the robot's links (occlusion)
   std::optional<Pose> station_w_T_l;  // generated when absent
+  // 2: the best pair of stations, each seeing the ERS points, each step
+  // measured from one that sees it (the nearer). Only with no station given.
+  int stations = 1;
   std::vector<std::string> ers_ids;   // generated when empty
   PointSet ers_mm;
 };

@@ -103,6 +103,16 @@ TEST_F(CellGenerationTest, TheWrittenCellPinsTheGeneratedOne) {
   ExpectExactChain(pinned, "pinned");
 }
 
+TEST_F(CellGenerationTest, TwoStationsSplitTheStepsAndStillCalibrateExactly) {
+  const Study study = Load(StudyText("kuka_kr210_r2700",
+                                     "    placement: {in_front: {distance_mm: 2500, height_mm: 1300}}\n"
+                                     "    stations: 2\n"));
+  ASSERT_EQ(study.cell.stations.size(), 2u);
+  EXPECT_NE(study.cell.stations[0].w_T_l.translation(), study.cell.stations[1].w_T_l.translation());
+  EXPECT_NE(study.cell_summary.find("measured from"), std::string::npos);
+  ExpectExactChain(study, "two stations");
+}
+
 TEST_F(CellGenerationTest, HolesOutOfReachExitTwoNamingThem) {
   testing::ExpectStudyRejected(
       dir_,

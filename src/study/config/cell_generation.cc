@@ -49,10 +49,10 @@ ConfigNode Station(const std::string& id) {
 
 ConfigNode CalibrationNode(const CellDesign& cell) {
   const CalibrationPlan& plan = cell.plan;
-  const std::string station = cell.stations.front().id;
+  auto station_of = [&](int k) { return cell.stations[static_cast<std::size_t>(k)].id; };
   ConfigNode c = ConfigNode::Map();
   c.Set("pose_deg", JointsDeg(plan.calibration_q));
-  ConfigNode tool = Station(station);
+  ConfigNode tool = Station(station_of(plan.tool_station));
   tool.Set("gauge_heights_mm", Numbers(plan.gauge_heights_mm));
   tool.Set("gauge_points_per_height", Integer(plan.gauge_points_per_height));
   tool.Set("gauge_sector_deg", Number(plan.gauge_sector_deg));
@@ -64,12 +64,12 @@ ConfigNode CalibrationNode(const CellDesign& cell) {
   flange.Set("rotation_steps_deg", Numbers(plan.rotation_steps_deg));
   flange.Set("jog_target", Integer(plan.jog_target));
   c.Set("flange", flange);
-  ConfigNode base = Station(station);
+  ConfigNode base = Station(station_of(plan.base_station));
   ConfigNode list = ConfigNode::Sequence();
   for (const Joints& q : plan.base_configurations) list.items.push_back(JointsDeg(q));
   base.Set("configurations_deg", list);
   c.Set("base", base);
-  c.Set("workpiece", Station(station));
+  c.Set("workpiece", Station(station_of(plan.workpiece_station)));
   return c;
 }
 
@@ -97,7 +97,8 @@ ConfigNode CellNode(const std::string& name, const CellDesign& cell) {
   node.Set("workpiece_placement", PoseNode(cell.w_T_o));
   node.Set("ik_seed_deg", JointsDeg(cell.robot_home));
   node.Set("calibration", CalibrationNode(cell));
-  node.Set("drilling", Station(cell.stations.front().id));
+  node.Set("drilling",
+           Station(cell.stations[static_cast<std::size_t>(cell.plan.drilling_station)].id));
   return node;
 }
 
@@ -129,6 +130,10 @@ CellGenerationSpec ReadSpec(const ConfigReader& g) {
   g.ReadOptionalMap("station", [&](const ConfigReader& s) {
     s.ReadMap("pose", [&](const ConfigReader& p) { spec.station_w_T_l = ReadPose(p); });
   });
+  spec.stations = static_cast<int>(g.Integer("stations", 1, InRange(1, 2)));
+  if (spec.stations == 2 && spec.station_w_T_l) {
+    g.Fail("stations", "two stations are chosen, not given: leave out generate.station");
+  }
   if (g.Has("ers_points")) {
     std::vector<Vec3> points;
     g.ForEachMap("ers_points", [&](const ConfigReader& e, int) {
