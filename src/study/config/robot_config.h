@@ -12,8 +12,8 @@ struct RobotPreset {
   Joints home = Joints::Zero();  // a typical working configuration; the IK seed
   std::string source;            // where the numbers come from
   // ISO 9283 pose repeatability RP from the data sheet (0: not given). For
-  // reference (cell generation reports it); the error model takes its own
-  // errors.robot_repeatability.rp_mm.
+  // reference only (it is recorded in the manifest's resolved study); the
+  // error model takes its own errors.robot_repeatability.rp_mm.
   double repeatability_rp_mm = 0.0;
 };
 
