@@ -14,7 +14,7 @@ study:
 robot: ../configs/robots/kuka_kr210_r2700.yaml
 tracker: ../configs/trackers/own_cell_fitted.yaml
 end_effector: ../configs/end_effectors/compact_drilling_end_effector.yaml
-workpiece: ../configs/workpieces/own_panel.yaml
+workpiece: ../configs/own_cell/panel.yaml
 cell:
   name: own cell, generated
   generate:
