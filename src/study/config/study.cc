@@ -8,6 +8,7 @@
 #include "io/number_format.h"
 #include "simulation/sample_simulator.h"
 #include "statistics/exact_moments.h"
+#include "study/config/cell_generation.h"
 #include "study/config/hole_list.h"
 #include "study/config/piece_configs.h"
 #include "study/config/robot_config.h"
@@ -606,6 +607,23 @@ void ApplyAsBuiltReferenceHoles(const AsBuiltDeviations& as_built, Study* study)
            : " (read, but errors.reference_holes is not enabled)"));
 }
 
+// The cell: as written, or generated from the pieces (cell.generate) and
+// then read like a written one.
+void ReadCellPiece(const ConfigReader& r, const InverseKinematics& ik, Study* study) {
+  auto read = [&](const ConfigReader& cell) {
+    ReadCellLayout(cell, &study->cell);
+    CheckPlanAgainstEndEffector(cell, study->cell);
+    std::string error;
+    PlanMoves(study->cell, ik, &error);
+    if (!error.empty()) cell.Fail("calibration", error);
+  };
+  if (!IsGeneratedCell(r)) return read(r);
+  study->generated_cell = GenerateCellConfig(r, study->cell, ik, &study->cell_summary);
+  const ConfigReader generated(*study->generated_cell, "cell", r.resolved());
+  read(generated);
+  generated.Finish();
+}
+
 // The pieces: robot, tracker, end effector, workpiece, cell and errors,
 // each a file of its own (or inline), recorded in study->resolved. Returns
 // the robot's inverse kinematics, which the cell's plan is checked with.
@@ -636,13 +654,7 @@ InverseKinematics ReadPieces(const ConfigReader& top, Study* study) {
     study->workpiece_surface = ReadWorkpieceSurface(r, study->cell.workpiece);
     CheckImportedHoles(*study, imported);
   });
-  piece("cell", [&](const ConfigReader& r) {
-    ReadCellLayout(r, &study->cell);
-    CheckPlanAgainstEndEffector(r, study->cell);
-    std::string error;
-    PlanMoves(study->cell, *ik, &error);
-    if (!error.empty()) r.Fail("calibration", error);
-  });
+  piece("cell", [&](const ConfigReader& r) { ReadCellPiece(r, *ik, study); });
   piece("errors", [&](const ConfigReader& r) {
     AsBuiltDeviations as_built;
     study->errors = ReadErrorModel(r, &study->sources, &as_built);

@@ -161,6 +161,11 @@ struct Study {
   // warnings about a hole: its row, not the workpiece key).
   std::vector<SourceMark> drill_hole_rows;
 
+  // cell: {generate: ...}: the cell map generated (what validate
+  // --write-cell writes, to pin it) and what was chosen, for validate.
+  std::optional<ConfigNode> generated_cell;
+  std::string cell_summary;
+
   // Every value read, defaults filled in: the manifest's "resolved study".
   ConfigNode resolved;
   // What it was read from, for variants.
