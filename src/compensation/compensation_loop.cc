@@ -58,7 +58,7 @@ void CompensateHole(const ControllerKnowledge& controller, const InverseKinemati
   Pose command = goal;
   Joints q_seed = seed;
   for (int k = 0;; ++k) {
-    const IkResult solution = ik.SolveNominal(b_T_w * command * t_T_f, q_seed);
+    const IkResult solution = ik.SolveNominalUnchecked(b_T_w * command * t_T_f, q_seed);
     if (!solution.ok()) {
       record->state = HoleState::kUnreachable;
       record->corrections = k;

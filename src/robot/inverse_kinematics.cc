@@ -297,23 +297,28 @@ IkBranches InverseKinematics::AllBranches(const Pose& b_T_f, const Joints& seed)
   return Branches(b_T_f, seed, 0.0, nullptr);
 }
 
-IkBranches InverseKinematics::Branches(const Pose& b_T_f, const Joints& seed, double reach_slack_mm,
-                                       bool* beyond_reach) const {
-  IkBranches out;
-  if (beyond_reach != nullptr) *beyond_reach = false;
-  const double slack = kReachToleranceMm + reach_slack_mm;
+Joints InverseKinematics::ThetaOffsets() const {
   Joints offset;
   for (int i = 0; i < kRobotJoints; ++i) offset[i] = nominal_.links[i].theta_offset_rad;
+  return offset;
+}
+
+IkArmFamilies InverseKinematics::ArmFamilies(const Pose& b_T_f, const Joints& seed,
+                                             double reach_slack_mm, bool* beyond_reach) const {
+  IkArmFamilies out;
+  if (beyond_reach != nullptr) *beyond_reach = false;
+  const double slack = kReachToleranceMm + reach_slack_mm;
+  const Joints offset = ThetaOffsets();
 
   // T06 = base^-1 * bTf * flange^-1, composed by hand (rotation, translation).
   const Mat3& rb = base_inverse_.linear();
   const Mat3& rf = flange_inverse_.linear();
-  const Mat3 r06 = rb * (b_T_f.linear() * rf);
+  out.r06 = rb * (b_T_f.linear() * rf);
   const Vec3 p06 = rb * (b_T_f.linear() * flange_inverse_.translation() + b_T_f.translation()) +
                    base_inverse_.translation();
   // Wrist centre: the flange frame (before the flange offset) is d6 along its
   // own z from the point where axes 4, 5, 6 meet.
-  const Vec3 wc = p06 - d6_ * r06.col(2);
+  const Vec3 wc = p06 - d6_ * out.r06.col(2);
 
   // p_wc = Rz(theta1) [a1 + x', -s1 (d2 + d3), d1 + s1 y'], (x', y') the
   // planar two-link point a2 (cos t2, sin t2) + l3 (cos(t2 + t3 + phi), sin(..)).
@@ -354,21 +359,6 @@ IkBranches InverseKinematics::Branches(const Pose& b_T_f, const Joints& seed, do
   const double reach_max = std::max(r_plus, r_minus);
   const double reach_min = std::min(r_plus, r_minus);
 
-  auto add_branch = [&](const double* theta, int shoulder, int elbow, int wrist) {
-    IkBranch& branch = out.branch[out.count++];
-    branch.shoulder = shoulder;
-    branch.elbow = elbow;
-    branch.wrist = wrist;
-    branch.joint_outside_limits = -1;
-    for (int i = 0; i < kRobotJoints; ++i) {
-      if (!NearestEquivalent(theta[i] - offset[i], seed[i], nominal_.limits[i], &branch.q[i]) &&
-          branch.joint_outside_limits < 0) {
-        branch.joint_outside_limits = i;
-      }
-    }
-    branch.distance_to_seed_rad = (branch.q - seed).norm();
-  };
-
   for (int k = 0; k < shoulders; ++k) {
     const double x = u[k] - a1_;
     const double y = s1_ * (wc.z() - d1_);
@@ -392,54 +382,141 @@ IkBranches InverseKinematics::Branches(const Pose& b_T_f, const Joints& seed, do
     const double psi_abs = std::atan2(sin_psi_abs, cos_psi);
     const double triangle_abs = std::atan2(l3 * sin_psi_abs, a2 + l3 * cos_psi);
     const double planar_angle = std::atan2(y, x);
-    const double c1 = std::cos(theta1[k]);
-    const double s1 = std::sin(theta1[k]);
-    // R01 = Rz(theta1) Rx(s1 90 deg), as columns x1, y1, z1.
-    const Vec3 x1(c1, s1, 0.0);
-    const Vec3 y1(0.0, 0.0, s1_);
-    const Vec3 z1(s1_ * s1, -s1_ * c1, 0.0);
     for (int elbow : {1, -1}) {
       if (elbow < 0 && sin_psi_abs == 0.0) break;  // stretched or folded: one elbow
-      double theta[kRobotJoints];
-      theta[0] = theta1[k];
-      theta[1] = planar_angle - elbow * triangle_abs;
-      theta[2] = elbow * psi_abs - phi_;
-      // R03 = R01 Rz(theta2 + theta3) Rx(s3 90 deg).
-      const double c23 = std::cos(theta[1] + theta[2]);
-      const double s23 = std::sin(theta[1] + theta[2]);
-      Mat3 r03;
-      r03.col(0) = c23 * x1 + s23 * y1;
-      r03.col(1) = s3_ * z1;
-      r03.col(2) = s3_ * (s23 * x1 - c23 * y1);
-      // R36 = Rz(t4) Rx(a4) Rz(t5) Rx(a5) Rz(t6), with Ci, Si = cos, sin ti
-      // and s4, s5 the signs of alpha4, alpha5, has third column
-      // (s5 S5 C4, s5 S5 S4, -s4 s5 C5) and third row (s4 S5 C6, -s4 S5 S6, -s4 s5 C5).
-      const Mat3 m = r03.transpose() * r06;
-      const double sin5_abs = std::sqrt(m(0, 2) * m(0, 2) + m(1, 2) * m(1, 2));
-      const double cos5 = -s4_ * s5_ * m(2, 2);
-      if (sin5_abs < kWristSingularSin) {
-        // Axes 4 and 6 aligned: keep theta4 at the seed, solve theta6 from
-        // Rz(theta6) = (Rz(t4) Rx(a4) Rz(t5) Rx(a5))^T R36.
-        theta[3] = seed[3] + offset[3];
-        theta[4] = std::atan2(sin5_abs, cos5);
-        const Mat3 wrist = RzRxRightAngle(theta[3], s4_) * RzRxRightAngle(theta[4], s5_);
-        const Mat3 rz6 = wrist.transpose() * m;
-        theta[5] = std::atan2(rz6(1, 0), rz6(0, 0));
-        add_branch(theta, shoulder_sign[k], elbow, 1);
-        continue;
-      }
-      theta[3] = std::atan2(s5_ * m(1, 2), s5_ * m(0, 2));
-      theta[4] = std::atan2(sin5_abs, cos5);
-      theta[5] = std::atan2(-s4_ * m(2, 1), s4_ * m(2, 0));
-      add_branch(theta, shoulder_sign[k], elbow, 1);
-      // The other wrist: (theta4 + pi, -theta5, theta6 + pi) gives the same R36.
-      theta[3] += M_PI;
-      theta[4] = -theta[4];
-      theta[5] += M_PI;
-      add_branch(theta, shoulder_sign[k], elbow, -1);
+      IkArmFamily& family = out.family[out.count++];
+      family.theta[0] = theta1[k];
+      family.theta[1] = planar_angle - elbow * triangle_abs;
+      family.theta[2] = elbow * psi_abs - phi_;
+      family.shoulder = shoulder_sign[k];
+      family.elbow = elbow;
     }
   }
   return out;
+}
+
+void InverseKinematics::AddWristBranches(const IkArmFamily& family, const Mat3& r06,
+                                         const Joints& seed, IkBranches* out) const {
+  const Joints offset = ThetaOffsets();
+  auto add_branch = [&](const double* theta, int wrist) {
+    IkBranch& branch = out->branch[out->count++];
+    branch.shoulder = family.shoulder;
+    branch.elbow = family.elbow;
+    branch.wrist = wrist;
+    branch.joint_outside_limits = -1;
+    for (int i = 0; i < kRobotJoints; ++i) {
+      if (!NearestEquivalent(theta[i] - offset[i], seed[i], nominal_.limits[i], &branch.q[i]) &&
+          branch.joint_outside_limits < 0) {
+        branch.joint_outside_limits = i;
+      }
+    }
+    branch.distance_to_seed_rad = (branch.q - seed).norm();
+  };
+  double theta[kRobotJoints] = {family.theta[0], family.theta[1], family.theta[2]};
+  const double c1 = std::cos(theta[0]);
+  const double s1 = std::sin(theta[0]);
+  // R01 = Rz(theta1) Rx(s1 90 deg), as columns x1, y1, z1.
+  const Vec3 x1(c1, s1, 0.0);
+  const Vec3 y1(0.0, 0.0, s1_);
+  const Vec3 z1(s1_ * s1, -s1_ * c1, 0.0);
+  // R03 = R01 Rz(theta2 + theta3) Rx(s3 90 deg).
+  const double c23 = std::cos(theta[1] + theta[2]);
+  const double s23 = std::sin(theta[1] + theta[2]);
+  Mat3 r03;
+  r03.col(0) = c23 * x1 + s23 * y1;
+  r03.col(1) = s3_ * z1;
+  r03.col(2) = s3_ * (s23 * x1 - c23 * y1);
+  // R36 = Rz(t4) Rx(a4) Rz(t5) Rx(a5) Rz(t6), with Ci, Si = cos, sin ti
+  // and s4, s5 the signs of alpha4, alpha5, has third column
+  // (s5 S5 C4, s5 S5 S4, -s4 s5 C5) and third row (s4 S5 C6, -s4 S5 S6, -s4 s5 C5).
+  const Mat3 m = r03.transpose() * r06;
+  const double sin5_abs = std::sqrt(m(0, 2) * m(0, 2) + m(1, 2) * m(1, 2));
+  const double cos5 = -s4_ * s5_ * m(2, 2);
+  if (sin5_abs < kWristSingularSin) {
+    // Axes 4 and 6 aligned: keep theta4 at the seed, solve theta6 from
+    // Rz(theta6) = (Rz(t4) Rx(a4) Rz(t5) Rx(a5))^T R36.
+    theta[3] = seed[3] + offset[3];
+    theta[4] = std::atan2(sin5_abs, cos5);
+    const Mat3 wrist = RzRxRightAngle(theta[3], s4_) * RzRxRightAngle(theta[4], s5_);
+    const Mat3 rz6 = wrist.transpose() * m;
+    theta[5] = std::atan2(rz6(1, 0), rz6(0, 0));
+    add_branch(theta, 1);
+    return;
+  }
+  theta[3] = std::atan2(s5_ * m(1, 2), s5_ * m(0, 2));
+  theta[4] = std::atan2(sin5_abs, cos5);
+  theta[5] = std::atan2(-s4_ * m(2, 1), s4_ * m(2, 0));
+  add_branch(theta, 1);
+  // The other wrist: (theta4 + pi, -theta5, theta6 + pi) gives the same R36.
+  theta[3] += M_PI;
+  theta[4] = -theta[4];
+  theta[5] += M_PI;
+  add_branch(theta, -1);
+}
+
+IkBranches InverseKinematics::Branches(const Pose& b_T_f, const Joints& seed, double reach_slack_mm,
+                                       bool* beyond_reach) const {
+  const IkArmFamilies arms = ArmFamilies(b_T_f, seed, reach_slack_mm, beyond_reach);
+  IkBranches out;
+  for (int f = 0; f < arms.count; ++f) AddWristBranches(arms.family[f], arms.r06, seed, &out);
+  return out;
+}
+
+int InverseKinematics::NearestWithinLimits(const Pose& b_T_f, const Joints& seed,
+                                           double reach_slack_mm, bool* beyond_reach,
+                                           IkBranches* evaluated) const {
+  const IkArmFamilies arms = ArmFamilies(b_T_f, seed, reach_slack_mm, beyond_reach);
+  // A lower bound on every branch distance of a family: the distance of its
+  // arm joints alone, mapped as add_branch maps them (the wrist joints only
+  // add squares). It is shrunk by a relative margin far above the rounding
+  // of the two norms, so a family is skipped only when none of its branches
+  // can be as near as the best one found.
+  constexpr double kBoundMargin = 1e-9;
+  const Joints offset = ThetaOffsets();
+  std::array<double, kMaxIkArmFamilies> bound{};
+  std::array<int, kMaxIkArmFamilies> order{};
+  for (int f = 0; f < arms.count; ++f) {
+    double squares = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      double q = 0.0;
+      NearestEquivalent(arms.family[f].theta[i] - offset[i], seed[i], nominal_.limits[i], &q);
+      squares += (q - seed[i]) * (q - seed[i]);
+    }
+    bound[static_cast<std::size_t>(f)] = std::sqrt(squares) * (1.0 - kBoundMargin);
+    order[static_cast<std::size_t>(f)] = f;
+  }
+  // Ascending bounds (insertion sort of at most 4).
+  for (int n = 1; n < arms.count; ++n) {
+    for (int m = n; m > 0 && bound[static_cast<std::size_t>(order[m])] <
+                                 bound[static_cast<std::size_t>(order[m - 1])];
+         --m) {
+      std::swap(order[static_cast<std::size_t>(m)], order[static_cast<std::size_t>(m - 1)]);
+    }
+  }
+  // The choice of SolveClosedForm over all branches: the nearest within the
+  // limits, ties to the first in AllBranches' order (family, then wrist).
+  int best = -1, best_rank = 0;
+  evaluated->count = 0;
+  for (int n = 0; n < arms.count; ++n) {
+    const int f = order[static_cast<std::size_t>(n)];
+    if (best >= 0 && bound[static_cast<std::size_t>(f)] > evaluated->branch[best].distance_to_seed_rad) {
+      break;  // this family and the ones after it are all farther
+    }
+    const int first = evaluated->count;
+    AddWristBranches(arms.family[f], arms.r06, seed, evaluated);
+    for (int i = first; i < evaluated->count; ++i) {
+      const IkBranch& b = evaluated->branch[i];
+      const int rank = 2 * f + (i - first);
+      if (!b.within_limits()) continue;
+      const double d_best = best >= 0 ? evaluated->branch[best].distance_to_seed_rad : 0.0;
+      if (best < 0 || b.distance_to_seed_rad < d_best ||
+          (b.distance_to_seed_rad == d_best && rank < best_rank)) {
+        best = i;
+        best_rank = rank;
+      }
+    }
+  }
+  return best;
 }
 
 std::string InverseKinematics::UnreachableReason(const Pose& b_T_f) const {
@@ -468,42 +545,46 @@ std::string InverseKinematics::UnreachableReason(const Pose& b_T_f) const {
 IkResult InverseKinematics::SolveClosedForm(const Pose& b_T_f, const Joints& seed,
                                             double reach_slack_mm, bool* beyond_reach) const {
   IkResult result;
-  const IkBranches branches = Branches(b_T_f, seed, reach_slack_mm, beyond_reach);
+  IkBranches pruned;
+  const int nearest = NearestWithinLimits(b_T_f, seed, reach_slack_mm, beyond_reach, &pruned);
+  if (nearest >= 0) {
+    result.status = IkStatus::kSolved;
+    result.q = pruned.branch[nearest].q;
+    return result;
+  }
+  // No branch within the limits (every family was evaluated) or none at
+  // all: the message is made from all branches in their usual order.
+  const IkBranches branches = Branches(b_T_f, seed, reach_slack_mm, nullptr);
   if (branches.count == 0) {
     result.status = IkStatus::kUnreachable;
     result.message = "pose unreachable: " + UnreachableReason(b_T_f);
     return result;
   }
-  int best = -1;
+  // Every branch violates a limit: report the one nearest the seed.
   int nearest_any = 0;
-  for (int i = 0; i < branches.count; ++i) {
-    const IkBranch& branch = branches.branch[i];
-    if (branch.distance_to_seed_rad < branches.branch[nearest_any].distance_to_seed_rad) {
+  for (int i = 1; i < branches.count; ++i) {
+    if (branches.branch[i].distance_to_seed_rad <
+        branches.branch[nearest_any].distance_to_seed_rad) {
       nearest_any = i;
     }
-    if (branch.within_limits() &&
-        (best < 0 || branch.distance_to_seed_rad < branches.branch[best].distance_to_seed_rad)) {
-      best = i;
-    }
   }
-  if (best < 0) {
-    const IkBranch& branch = branches.branch[nearest_any];
-    const int j = branch.joint_outside_limits;
-    const JointLimits& limits = nominal_.limits[j];
-    char message[256];
-    std::snprintf(message, sizeof message,
-                  "all %d branches violate a joint limit; the one nearest the seed needs joint %d "
-                  "at %.6g deg, outside its limits [%.6g, %.6g] deg",
-                  branches.count, j + 1, RadToDeg(EquivalentNearestLimits(branch.q[j], limits)),
-                  RadToDeg(limits.min_rad), RadToDeg(limits.max_rad));
-    result.status = IkStatus::kJointLimits;
-    result.q = branch.q;
-    result.message = message;
-    return result;
-  }
-  result.status = IkStatus::kSolved;
-  result.q = branches.branch[best].q;
+  const IkBranch& branch = branches.branch[nearest_any];
+  const int j = branch.joint_outside_limits;
+  const JointLimits& limits = nominal_.limits[j];
+  char message[256];
+  std::snprintf(message, sizeof message,
+                "all %d branches violate a joint limit; the one nearest the seed needs joint %d "
+                "at %.6g deg, outside its limits [%.6g, %.6g] deg",
+                branches.count, j + 1, RadToDeg(EquivalentNearestLimits(branch.q[j], limits)),
+                RadToDeg(limits.min_rad), RadToDeg(limits.max_rad));
+  result.status = IkStatus::kJointLimits;
+  result.q = branch.q;
+  result.message = message;
   return result;
+}
+
+IkResult InverseKinematics::SolveNominalUnchecked(const Pose& b_T_f, const Joints& seed) const {
+  return SolveClosedForm(b_T_f, seed, 0.0, nullptr);
 }
 
 IkResult InverseKinematics::SolveNominal(const Pose& b_T_f, const Joints& seed) const {

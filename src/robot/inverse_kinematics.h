@@ -84,6 +84,20 @@ struct IkBranches {
   int count = 0;  // 0: the pose is out of reach
 };
 
+// The arm joints (1-3) of one shoulder/elbow family; its wrists complete it
+// into one or two branches.
+constexpr int kMaxIkArmFamilies = 4;
+struct IkArmFamily {
+  double theta[3] = {0.0, 0.0, 0.0};  // DH angles, theta offsets included
+  int shoulder = 1;
+  int elbow = 1;
+};
+struct IkArmFamilies {
+  std::array<IkArmFamily, kMaxIkArmFamilies> family;
+  int count = 0;
+  Mat3 r06 = Mat3::Identity();  // the wrist's target rotation in link 0
+};
+
 class InverseKinematics {
  public:
   // Structural tolerances of ForModel (see the file comment).
@@ -103,6 +117,9 @@ class InverseKinematics {
   // The closed-form solution on the nominal model nearest `seed` within the
   // joint limits (no refinement; exact for the nominal model).
   IkResult SolveNominal(const Pose& b_T_f, const Joints& seed) const;
+  // The same solution without the FK check: position_error_mm and
+  // orientation_error_rad stay 0. For loops that measure the pose anyway.
+  IkResult SolveNominalUnchecked(const Pose& b_T_f, const Joints& seed) const;
 
   // Closed form on the nominal model, then Newton on `model` (which may be a
   // perturbed copy of the nominal one) to the tolerances in `options`.
@@ -137,6 +154,20 @@ class InverseKinematics {
   // null) tells whether that happened.
   IkBranches Branches(const Pose& b_T_f, const Joints& seed, double reach_slack_mm,
                       bool* beyond_reach) const;
+  // The arm families of Branches, before the wrists.
+  IkArmFamilies ArmFamilies(const Pose& b_T_f, const Joints& seed, double reach_slack_mm,
+                            bool* beyond_reach) const;
+  // The one or two branches (wrists) of a family, appended to *out.
+  void AddWristBranches(const IkArmFamily& family, const Mat3& r06, const Joints& seed,
+                        IkBranches* out) const;
+  // The branch of AllBranches' choice (nearest the seed within the limits,
+  // the first in AllBranches' order on a tie) as an index into *evaluated,
+  // solving the wrists of only those families whose arm joints alone are
+  // not farther from the seed than the best branch so far; -1 when no
+  // branch is within the limits (every family was then evaluated).
+  int NearestWithinLimits(const Pose& b_T_f, const Joints& seed, double reach_slack_mm,
+                          bool* beyond_reach, IkBranches* evaluated) const;
+  Joints ThetaOffsets() const;
   // The closed form's branch nearest the seed, without the FK check.
   IkResult SolveClosedForm(const Pose& b_T_f, const Joints& seed, double reach_slack_mm,
                            bool* beyond_reach) const;

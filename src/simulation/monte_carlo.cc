@@ -24,6 +24,7 @@ RunSummary RunBlocks(const SimulationInputs& inputs, const BlockSchedule& schedu
   for (int t = 0; t < threads; ++t) {
     simulators.push_back(std::make_unique<SampleSimulator>(
         *inputs.cell, *inputs.errors, inputs.sources, inputs.compensation, *inputs.ik));
+    simulators.back()->set_workpiece_frame_error(inputs.workpiece_frame_error);
   }
 
   using Clock = std::chrono::steady_clock;

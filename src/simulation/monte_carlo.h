@@ -22,6 +22,9 @@ struct SimulationInputs {
   const InverseKinematics* ik = nullptr;
   SourceMask sources = AllSourcesOn();
   CompensationSettings compensation;
+  // Whether each hole's workpiece_frame_error is computed (read by the
+  // layouts study only; the other studies can skip its cost).
+  bool workpiece_frame_error = true;
 };
 
 struct RunControl {

@@ -252,7 +252,22 @@ void RunStatistics::AddBlock(const RunStatistics& block) {
 }
 
 void RunStatistics::Clear() {
-  *this = RunStatistics(hole_count(), spec_, resolution_, max_corrections());
+  // In place: the histograms keep their (zeroed) storage, so a block's or a
+  // thread's statistics are refilled without allocating.
+  samples_ = 0;
+  calibration_failures_ = 0;
+  failures_.clear();
+  for (MetricSet& set : panel_)
+    for (MetricStatistics& m : set) m.Clear();
+  for (MetricSet& set : holes_)
+    for (MetricStatistics& m : set) m.Clear();
+  std::fill(counts_.begin(), counts_.end(), HoleCounts{});
+  std::fill(hole_capability_.begin(), hole_capability_.end(), CapabilitySet{});
+  panel_capability_ = CapabilitySet{};
+  std::fill(converged_after_.begin(), converged_after_.end(), 0);
+  for (MetricStatistics& m : frame_position_) m.Clear();
+  for (MetricStatistics& m : frame_rotation_) m.Clear();
+  batches_ = PanelBatches{};
 }
 
 void PanelBatches::Record(const RunStatistics& block) {

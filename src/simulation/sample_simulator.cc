@@ -325,7 +325,9 @@ void SampleSimulator::Run(const SampleAddress& address, SampleResult* result) {
     outcome.corrections = record.corrections;
     const Pose hole = truth_.HoleInWorld(design_, holes[i].o_T_h);
     outcome.workpiece_frame_error =
-        ComputeHoleResidual(hole, GoalPose(controller_.w_T_o, holes[i].o_T_h));
+        workpiece_frame_error_
+            ? ComputeHoleResidual(hole, GoalPose(controller_.w_T_o, holes[i].o_T_h))
+            : HoleResidual{};
     if (outcome.HasResidual()) {
       outcome.open_loop = ComputeHoleResidual(hole, plant.first_tool());
       outcome.apparent = record.apparent[record.corrections];

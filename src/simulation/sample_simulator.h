@@ -69,6 +69,8 @@ class SampleSimulator {
                   const CompensationSettings& settings, const InverseKinematics& ik);
 
   void Run(const SampleAddress& address, SampleResult* result);
+  // Off: HoleOutcome::workpiece_frame_error is left zero (default on).
+  void set_workpiece_frame_error(bool on) { workpiece_frame_error_ = on; }
 
   // The last sample's truth and calibration, for tests and diagnostics.
   const TrueCell& truth() const { return truth_; }
@@ -86,6 +88,7 @@ class SampleSimulator {
   SourceMask sources_;
   CompensationSettings settings_;
   const InverseKinematics& ik_;
+  bool workpiece_frame_error_ = true;
   PlannedMoves moves_;
   RepeatabilityModel repeatability_;  // off when the source is off
   std::vector<Tracker> trackers_;     // one per station, at its true pose

@@ -15,6 +15,16 @@ double Ratio(__int128 a, __int128 b) {
   return static_cast<double>(static_cast<long double>(a) / static_cast<long double>(b));
 }
 
+// std::llround(y) for |y| < 2^47 (|x| < 16384 at 2^32 per unit), inline:
+// llround is a library call, made for every value of every statistic.
+// Truncation and the fraction y - trunc(y) are exact there, so halves
+// round away from zero exactly as llround rounds them.
+std::int64_t RoundHalfAway(double y) {
+  const auto t = static_cast<std::int64_t>(y);
+  const double fraction = y - static_cast<double>(t);
+  return t + (fraction >= 0.5) - (fraction <= -0.5);
+}
+
 }  // namespace
 
 void ExactMoments::Add(double x) {
@@ -27,7 +37,7 @@ void ExactMoments::Add(double x) {
     }
     return;
   }
-  const std::int64_t k = std::llround(x * kScale);
+  const std::int64_t k = RoundHalfAway(x * kScale);
   ++count_;
   sum_ += k;
   sum_squares_ += static_cast<__int128>(k) * k;

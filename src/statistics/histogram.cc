@@ -34,8 +34,30 @@ std::size_t Histogram::Bins(const HistogramLayout& layout) {
 }
 
 Histogram::Histogram(const HistogramLayout& layout)
-    : layout_(layout), fine_bins_(FineBins(layout)) {
-  counts_.assign(Bins(layout), 0);
+    : layout_(layout), fine_bins_(FineBins(layout)), bins_(Bins(layout)) {}
+
+void Histogram::Cover(std::size_t lo, std::size_t hi) {
+  const std::size_t end = first_ + counts_.size();
+  if (!counts_.empty() && lo >= first_ && hi <= end) return;
+  std::size_t new_lo = counts_.empty() ? lo : std::min(lo, first_);
+  std::size_t new_hi = counts_.empty() ? hi : std::max(hi, end);
+  // Grow by half the new width (at least 16 bins) on each side that grew, so
+  // a window that creeps outwards value by value is copied O(log) times.
+  const std::size_t slack = std::max<std::size_t>(16, (new_hi - new_lo) / 2);
+  if (counts_.empty() || new_lo < first_) new_lo = new_lo > slack ? new_lo - slack : 0;
+  if (counts_.empty() || new_hi > end) new_hi = std::min(bins_, new_hi + slack);
+  std::vector<std::uint32_t> wider(new_hi - new_lo, 0);
+  if (!counts_.empty()) {
+    std::copy(counts_.begin(), counts_.end(), wider.begin() + (first_ - new_lo));
+  }
+  counts_.swap(wider);
+  first_ = new_lo;
+}
+
+void Histogram::Clear() {
+  std::fill(counts_.begin(), counts_.end(), 0);
+  count_ = 0;
+  overflow_ = 0;
 }
 
 std::size_t Histogram::BinOf(double x) const {
@@ -43,7 +65,7 @@ std::size_t Histogram::BinOf(double x) const {
     return std::min(fine_bins_ - 1, static_cast<std::size_t>(x / layout_.bin_width));
   }
   const double octaves = std::log2(x / layout_.fine_range);
-  return std::min(counts_.size() - 1,
+  return std::min(bins_ - 1,
                   fine_bins_ + static_cast<std::size_t>(octaves * layout_.octave_bins));
 }
 
@@ -60,7 +82,9 @@ void Histogram::Add(double x) {
     ++count_;
     return;
   }
-  std::uint32_t& c = counts_[BinOf(x)];
+  const std::size_t bin = BinOf(x);
+  if (bin - first_ >= counts_.size()) Cover(bin, bin + 1);  // also bin < first_ (wraps)
+  std::uint32_t& c = counts_[bin - first_];
   if (c == std::numeric_limits<std::uint32_t>::max()) {
     throw std::out_of_range("histogram: a bin is full (2^32 - 1 values)");
   }
@@ -70,11 +94,15 @@ void Histogram::Add(double x) {
 
 void Histogram::Merge(const Histogram& other) {
   if (!(other.layout_ == layout_)) throw std::invalid_argument("histogram layouts differ");
-  for (std::size_t i = 0; i < counts_.size(); ++i) {
-    if (counts_[i] > std::numeric_limits<std::uint32_t>::max() - other.counts_[i]) {
-      throw std::out_of_range("histogram: a bin is full (2^32 - 1 values)");
+  if (other.count_ > other.overflow_) {  // values in bins
+    Cover(other.first_, other.first_ + other.counts_.size());
+    std::uint32_t* mine = counts_.data() + (other.first_ - first_);
+    for (std::size_t i = 0; i < other.counts_.size(); ++i) {
+      if (mine[i] > std::numeric_limits<std::uint32_t>::max() - other.counts_[i]) {
+        throw std::out_of_range("histogram: a bin is full (2^32 - 1 values)");
+      }
+      mine[i] += other.counts_[i];
     }
-    counts_[i] += other.counts_[i];
   }
   count_ += other.count_;
   overflow_ += other.overflow_;
@@ -105,8 +133,8 @@ std::vector<double> Histogram::OrderStatistics(std::int64_t first, std::int64_t 
     }
     // The bin's c values taken as evenly spread at the centres of c equal
     // sub-intervals: the j-th sits at lo + (j - 0.5) (hi - lo) / c.
-    const double lo = LowerEdge(i);
-    const double hi = LowerEdge(i + 1);
+    const double lo = LowerEdge(first_ + i);
+    const double hi = LowerEdge(first_ + i + 1);
     for (; k <= last && k <= below + c; ++k) {
       const double j = static_cast<double>(k - below);
       out.push_back(std::clamp(lo + (hi - lo) * (j - 0.5) / static_cast<double>(c), min, max));
@@ -123,8 +151,16 @@ double Histogram::ResolutionAt(double x) const {
 }
 
 bool Histogram::operator==(const Histogram& other) const {
-  return layout_ == other.layout_ && count_ == other.count_ && overflow_ == other.overflow_ &&
-         counts_ == other.counts_;
+  if (!(layout_ == other.layout_ && count_ == other.count_ && overflow_ == other.overflow_)) {
+    return false;
+  }
+  // Equal counts in every bin of the layout, whatever windows hold them.
+  const std::size_t lo = std::min(first_, other.first_);
+  const std::size_t hi = std::max(first_ + counts_.size(), other.first_ + other.counts_.size());
+  for (std::size_t bin = lo; bin < hi; ++bin) {
+    if (bin_count(bin) != other.bin_count(bin)) return false;
+  }
+  return true;
 }
 
 }  // namespace posebudget

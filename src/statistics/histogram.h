@@ -62,18 +62,34 @@ class Histogram {
   // The width of the bin holding `x`: the quantile's resolution there.
   double ResolutionAt(double x) const;
 
-  std::size_t memory_bins() const { return counts_.size(); }
+  // Every bin of the layout (Bins(layout)), stored or not.
+  std::size_t memory_bins() const { return bins_; }
+  // The bins actually stored: the window the values have reached so far.
+  std::size_t stored_bins() const { return counts_.size(); }
   // Read access to the layout's bins, for reports that draw the histogram:
   // bin i holds the values in [LowerEdge(i), LowerEdge(i + 1)).
-  std::uint32_t bin_count(std::size_t bin) const { return counts_[bin]; }
+  std::uint32_t bin_count(std::size_t bin) const {
+    const std::size_t i = bin - first_;  // wraps for bin < first_
+    return i < counts_.size() ? counts_[i] : 0;
+  }
   double LowerEdge(std::size_t bin) const;
   bool operator==(const Histogram& other) const;
+  // Back to no values; the stored window is kept (zeroed), so a histogram
+  // that is cleared and refilled allocates nothing.
+  void Clear();
 
  private:
   std::size_t BinOf(double x) const;
+  // Widens the stored window to hold bins [lo, hi) (with some slack).
+  void Cover(std::size_t lo, std::size_t hi);
 
   HistogramLayout layout_;
   std::size_t fine_bins_;
+  std::size_t bins_;  // of the layout
+  // Bins [first_, first_ + counts_.size()) are stored; every other bin is
+  // empty. The window starts empty and grows to the values' range, so a
+  // histogram holds what its data spans, never more than the layout.
+  std::size_t first_ = 0;
   std::vector<std::uint32_t> counts_;
   std::int64_t count_ = 0;
   std::int64_t overflow_ = 0;

@@ -21,6 +21,12 @@ class MetricStatistics {
     within_ += spec_limit_ && x <= *spec_limit_;
   }
   void Merge(const MetricStatistics& other);
+  // Back to no values, keeping the histogram's storage (see Histogram::Clear).
+  void Clear() {
+    moments_ = ExactMoments{};
+    histogram_.Clear();
+    within_ = 0;
+  }
 
   std::int64_t count() const { return moments_.count(); }  // out-of-range values included
   // Values beyond the exact range of the moments and the histogram

@@ -172,6 +172,72 @@ TEST(InverseKinematics, PicksTheBranchNearestTheSeed) {
   }
 }
 
+// The documented choice, by brute force over AllBranches: the branch nearest
+// the seed within the limits, the first one on a tie; -1 if none.
+int ReferenceChoice(const IkBranches& branches) {
+  int best = -1;
+  for (int i = 0; i < branches.count; ++i) {
+    const IkBranch& b = branches.branch[i];
+    if (b.within_limits() &&
+        (best < 0 || b.distance_to_seed_rad < branches.branch[best].distance_to_seed_rad)) {
+      best = i;
+    }
+  }
+  return best;
+}
+
+// SolveNominal solves the wrists of only the arm families that can beat the
+// best branch so far; its answer must be bit-identical to the choice over
+// all 8 branches. Poses and seeds: random, near each other, the seed on a
+// limit-mapped turn, on robots of every supported structure, and with
+// narrow limits so that some or all branches violate one.
+void ExpectPrunedChoiceIsTheFullChoice(const InverseKinematics& ik, const Pose& target,
+                                       const Joints& seed) {
+  const IkBranches branches = ik.AllBranches(target, seed);
+  const int best = ReferenceChoice(branches);
+  const IkResult pruned = ik.SolveNominal(target, seed);
+  const IkResult unchecked = ik.SolveNominalUnchecked(target, seed);
+  ASSERT_EQ(pruned.ok(), best >= 0) << pruned.message;
+  EXPECT_EQ(unchecked.status, pruned.status);
+  EXPECT_EQ(unchecked.message, pruned.message);
+  if (best < 0) return;
+  for (int i = 0; i < kRobotJoints; ++i) {
+    ASSERT_EQ(pruned.q[i], branches.branch[best].q[i]) << "joint " << i + 1;
+    ASSERT_EQ(unchecked.q[i], pruned.q[i]) << "joint " << i + 1;
+  }
+}
+
+TEST(InverseKinematics, PrunedBranchChoiceIsTheFullChoice) {
+  Rng rng(17);
+  int solved = 0, limited = 0;
+  for (int robot = 0; robot < 60; ++robot) {
+    const KinematicModel wide =
+        robot == 0 ? KukaKr500R2830() : testing::RandomSphericalWristRobot(rng, robot % 2 == 1);
+    KinematicModel model = wide;
+    if (robot % 3 == 2) {  // narrow limits: some branches (or all) violate one
+      for (int i = 0; i < 3; ++i) model.limits[i] = JointLimits{-1.0, 1.0};
+    }
+    const InverseKinematics ik = MakeIk(model);
+    for (int k = 0; k < 200; ++k) {
+      const Joints q = RandomJointsWithinLimits(wide, rng);
+      Joints seed = RandomJointsWithinLimits(wide, rng);
+      if (k % 2 == 1) {  // a seed near the solution, as in a compensation loop
+        seed = q;
+        for (int i = 0; i < kRobotJoints; ++i) seed[i] += UniformReal(rng, -0.3, 0.3);
+      }
+      const Pose target = model.Forward(q);
+      ExpectPrunedChoiceIsTheFullChoice(ik, target, seed);
+      ExpectPrunedChoiceIsTheFullChoice(ik, target, q);  // the seed a solution itself
+      const bool ok = ik.SolveNominal(target, seed).ok();
+      solved += ok;
+      limited += !ok;
+    }
+  }
+  // Both outcomes are exercised.
+  EXPECT_GT(solved, 1000);
+  EXPECT_GT(limited, 10);
+}
+
 TEST(InverseKinematics, MapsWideRangeJointsToTheSeedsTurn) {
   // Joints 4 and 6 turn +-350 deg: 300 deg and -60 deg are the same pose,
   // and the seed decides which one comes back.

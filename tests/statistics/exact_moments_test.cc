@@ -79,6 +79,29 @@ TEST(ExactMoments, MergeOrderCannotChangeAnyBit) {
   }
 }
 
+// The inline rounding of Add against std::llround, one value at a time:
+// random values over the whole range, and exact half quanta (ties), where
+// llround rounds away from zero.
+TEST(ExactMoments, RoundsEachValueAsLlroundDoes) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> magnitude(-14.0, 14.0);  // 2^-14 .. 2^14
+  std::vector<double> x;
+  for (int i = 0; i < 20000; ++i) {
+    const double v = std::exp2(magnitude(rng)) * (i % 2 ? -1.0 : 1.0);
+    if (std::abs(v) < ExactMoments::kMaxAbsValue) x.push_back(v);
+  }
+  for (const double k : {0.0, 1.0, 2.0, 7.0, 123456789.0, 0x1.0p45}) {
+    for (const double sign : {1.0, -1.0}) x.push_back(sign * (k + 0.5) * kQuantum);
+  }
+  x.push_back(std::nextafter(0.5, 0.0) * kQuantum);
+  x.push_back(-std::nextafter(0.5, 0.0) * kQuantum);
+  for (const double v : x) {
+    ExactMoments m;
+    m.Add(v);
+    EXPECT_EQ(m.Mean(), static_cast<double>(std::llround(v * 0x1.0p32)) * kQuantum) << v;
+  }
+}
+
 TEST(ExactMoments, EdgeCasesAndRange) {
   ExactMoments m;
   EXPECT_EQ(m.Mean(), 0.0);

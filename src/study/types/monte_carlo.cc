@@ -55,6 +55,7 @@ StudyOutcome RunMonteCarloStudy(const Study& study, const StudyRunOptions& optio
   inputs.ik = &ik;
   inputs.sources = study.sources;
   inputs.compensation = study.compensation;
+  inputs.workpiece_frame_error = false;  // no report of this study reads it
   const std::int64_t limit =
       study.precision.enabled() ? study.precision.max_samples : study.samples;
   RunControl control;
