@@ -155,6 +155,53 @@ TEST(Histogram, FixedSizeAndRange) {
   EXPECT_NEAR(h.ResolutionAt(2.0) / 2.0, std::exp2(1.0 / 256) - 1, 1e-3);
 }
 
+// A histogram stores only the window of bins its values reach. Whatever the
+// windows, counts per bin, merges, quantiles and equality are those of the
+// layout's full array (a dense reference counted here by LowerEdge), and
+// Clear keeps the window, so a refill allocates nothing.
+TEST(Histogram, StoredWindowIsExactAndSmallForNarrowData) {
+  const HistogramLayout layout{1e-3, 1.0, 64};  // the per-hole layout
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> narrow(0.05, 0.005);
+  std::gamma_distribution<double> wide(1.0, 3.0);
+  Histogram all(layout), low(layout), high(layout);
+  std::vector<std::int64_t> dense(Histogram::Bins(layout), 0);
+  for (int i = 0; i < 4000; ++i) {
+    const double v = i % 4 == 3 ? wide(rng) : std::abs(narrow(rng));
+    all.Add(v);
+    (v < 0.1 ? low : high).Add(v);  // different windows
+    std::size_t bin = 0;
+    while (bin + 1 < dense.size() && all.LowerEdge(bin + 1) <= v) ++bin;
+    ++dense[bin];
+  }
+  for (std::size_t bin = 0; bin < dense.size(); ++bin) {
+    ASSERT_EQ(all.bin_count(bin), dense[bin]) << "bin " << bin;
+  }
+  Histogram merged = high;
+  merged.Merge(low);
+  EXPECT_TRUE(merged == all);
+  Histogram other_order = low;
+  other_order.Merge(high);
+  EXPECT_TRUE(other_order == all);
+  for (const double p : {0.0, 0.1, 0.5, 0.9, 0.99, 1.0}) {
+    EXPECT_EQ(merged.Quantile(p, 0.0, 1e9), all.Quantile(p, 0.0, 1e9)) << p;
+  }
+  // The narrow values (about 0.035 to 0.065 mm at 1 um bins) take a window
+  // of well under a tenth of the layout's 1 897 bins.
+  EXPECT_LT(low.stored_bins(), 150u);
+  EXPECT_EQ(low.memory_bins(), dense.size());
+  const std::size_t stored = low.stored_bins();
+  const Histogram fresh = low;
+  low.Clear();
+  EXPECT_EQ(low.count(), 0);
+  EXPECT_EQ(low.stored_bins(), stored);
+  EXPECT_TRUE(low == Histogram(layout));
+  for (std::size_t bin = 0; bin < dense.size(); ++bin) {
+    for (std::uint32_t k = 0; k < fresh.bin_count(bin); ++k) low.Add(fresh.LowerEdge(bin));
+  }
+  EXPECT_EQ(low.stored_bins(), stored);  // refilled without growing
+}
+
 TEST(MetricStatistics, ConformanceIsAnExactCount) {
   MetricStatistics s(HistogramLayout{}, 0.2);
   for (int i = 0; i < 1000; ++i) s.Add(i < 997 ? 0.1 : 0.3);
