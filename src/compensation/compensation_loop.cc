@@ -54,7 +54,13 @@ void CompensateHole(const ControllerKnowledge& controller, const InverseKinemati
   const Pose goal = GoalPose(controller.w_T_o, o_T_h);
   const Pose b_T_w = controller.w_T_b.inverse(Eigen::Isometry);
   const Pose t_T_f = controller.f_T_t.inverse(Eigen::Isometry);
-  scratch.theoretical.noalias() = goal * controller.targets_in_tool;  // eq. (8)
+  // eq. (8), column by column into the scratch: `goal * targets` would make
+  // a temporary (one heap allocation per hole).
+  const PointSet& targets = controller.targets_in_tool;
+  scratch.theoretical.resize(3, targets.cols());
+  for (Eigen::Index j = 0; j < targets.cols(); ++j) {
+    scratch.theoretical.col(j).noalias() = goal.linear() * targets.col(j) + goal.translation();
+  }
   Pose command = goal;
   Joints q_seed = seed;
   for (int k = 0;; ++k) {
