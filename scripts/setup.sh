@@ -7,12 +7,14 @@
 #   scripts/setup.sh --browser    also what the browser test of report.html needs:
 #                                 Debian's chromium, and playwright-core (pinned in
 #                                 tests/browser/package-lock.json) in tests/browser/node_modules
+#   scripts/setup.sh --benchmark  also python3-numpy, for the NumPy peer of scripts/benchmark.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 build_dir=build
 cmake_args=(-DCMAKE_BUILD_TYPE=Release)
 browser=0
+benchmark=0
 for argument in "$@"; do
   case "$argument" in
     --sanitize)
@@ -22,12 +24,14 @@ for argument in "$@"; do
                   -DPOSEBUDGET_BUILD_BENCHMARKS=OFF)
       ;;
     --browser) browser=1 ;;
+    --benchmark) benchmark=1 ;;
     *) echo "setup: unknown option $argument" >&2; exit 2 ;;
   esac
 done
 
 packages=(build-essential cmake libeigen3-dev libceres-dev libnlopt-cxx-dev libyaml-cpp-dev
           libcli11-dev librandom123-dev libgtest-dev libbenchmark-dev python3)
+((benchmark)) && packages+=(python3-numpy)
 if ((browser)); then
   packages+=(chromium)
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
