@@ -24,7 +24,7 @@ trap 'rm -rf "$out"' EXIT
 # A run's user CPU seconds, wall seconds and peak RSS (MB), from /usr/bin/time.
 timed() {
   /usr/bin/time -f "%U %e %M" -o "$out/time" "$@" >/dev/null
-  awk '{printf "%s %s %.1f", $1, $2, $3 / 1024}' "$out/time"
+  awk '{printf "%s %s %.1f\n", $1, $2, $3 / 1024}' "$out/time"
 }
 rate_of() { grep -o '"samples_per_s": [0-9.]*' "$1/manifest.json" | cut -d' ' -f2; }
 
