@@ -79,6 +79,29 @@ TEST(ExactMoments, MergeOrderCannotChangeAnyBit) {
   }
 }
 
+// The inline rounding of Add against std::llround, one value at a time:
+// random values over the whole range, and exact half quanta (ties), where
+// llround rounds away from zero.
+TEST(ExactMoments, RoundsEachValueAsLlroundDoes) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> magnitude(-14.0, 14.0);  // 2^-14 .. 2^14
+  std::vector<double> x;
+  for (int i = 0; i < 20000; ++i) {
+    const double v = std::exp2(magnitude(rng)) * (i % 2 ? -1.0 : 1.0);
+    if (std::abs(v) < ExactMoments::kMaxAbsValue) x.push_back(v);
+  }
+  for (const double k : {0.0, 1.0, 2.0, 7.0, 123456789.0, 0x1.0p45}) {
+    for (const double sign : {1.0, -1.0}) x.push_back(sign * (k + 0.5) * kQuantum);
+  }
+  x.push_back(std::nextafter(0.5, 0.0) * kQuantum);
+  x.push_back(-std::nextafter(0.5, 0.0) * kQuantum);
+  for (const double v : x) {
+    ExactMoments m;
+    m.Add(v);
+    EXPECT_EQ(m.Mean(), static_cast<double>(std::llround(v * 0x1.0p32)) * kQuantum) << v;
+  }
+}
+
 TEST(ExactMoments, EdgeCasesAndRange) {
   ExactMoments m;
   EXPECT_EQ(m.Mean(), 0.0);
@@ -130,6 +153,53 @@ TEST(Histogram, FixedSizeAndRange) {
   EXPECT_EQ(h.overflow(), 0);
   EXPECT_NEAR(h.ResolutionAt(0.5), 1e-4, 1e-15);
   EXPECT_NEAR(h.ResolutionAt(2.0) / 2.0, std::exp2(1.0 / 256) - 1, 1e-3);
+}
+
+// A histogram stores only the window of bins its values reach. Whatever the
+// windows, counts per bin, merges, quantiles and equality are those of the
+// layout's full array (a dense reference counted here by LowerEdge), and
+// Clear keeps the window, so a refill allocates nothing.
+TEST(Histogram, StoredWindowIsExactAndSmallForNarrowData) {
+  const HistogramLayout layout{1e-3, 1.0, 64};  // the per-hole layout
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> narrow(0.05, 0.005);
+  std::gamma_distribution<double> wide(1.0, 3.0);
+  Histogram all(layout), low(layout), high(layout);
+  std::vector<std::int64_t> dense(Histogram::Bins(layout), 0);
+  for (int i = 0; i < 4000; ++i) {
+    const double v = i % 4 == 3 ? wide(rng) : std::abs(narrow(rng));
+    all.Add(v);
+    (v < 0.1 ? low : high).Add(v);  // different windows
+    std::size_t bin = 0;
+    while (bin + 1 < dense.size() && all.LowerEdge(bin + 1) <= v) ++bin;
+    ++dense[bin];
+  }
+  for (std::size_t bin = 0; bin < dense.size(); ++bin) {
+    ASSERT_EQ(all.bin_count(bin), dense[bin]) << "bin " << bin;
+  }
+  Histogram merged = high;
+  merged.Merge(low);
+  EXPECT_TRUE(merged == all);
+  Histogram other_order = low;
+  other_order.Merge(high);
+  EXPECT_TRUE(other_order == all);
+  for (const double p : {0.0, 0.1, 0.5, 0.9, 0.99, 1.0}) {
+    EXPECT_EQ(merged.Quantile(p, 0.0, 1e9), all.Quantile(p, 0.0, 1e9)) << p;
+  }
+  // The narrow values (about 0.035 to 0.065 mm at 1 um bins) take a window
+  // of well under a tenth of the layout's 1 897 bins.
+  EXPECT_LT(low.stored_bins(), 150u);
+  EXPECT_EQ(low.memory_bins(), dense.size());
+  const std::size_t stored = low.stored_bins();
+  const Histogram fresh = low;
+  low.Clear();
+  EXPECT_EQ(low.count(), 0);
+  EXPECT_EQ(low.stored_bins(), stored);
+  EXPECT_TRUE(low == Histogram(layout));
+  for (std::size_t bin = 0; bin < dense.size(); ++bin) {
+    for (std::uint32_t k = 0; k < fresh.bin_count(bin); ++k) low.Add(fresh.LowerEdge(bin));
+  }
+  EXPECT_EQ(low.stored_bins(), stored);  // refilled without growing
 }
 
 TEST(MetricStatistics, ConformanceIsAnExactCount) {
