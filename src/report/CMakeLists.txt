@@ -1,7 +1,8 @@
 # The HTML report: one self-contained page per report folder, built from the
 # folder's files (report_page.h), with one section builder per study type.
 target_sources(posebudget_core PRIVATE csv_table.cc report_context.cc report_page.cc
-  run_sections.cc budget_sections.cc layout_sections.cc sweep_sections.cc generic_sections.cc)
+  run_sections.cc budget_sections.cc layout_sections.cc sweep_sections.cc generic_sections.cc
+  forest_chart.cc scenario_sections.cc layout_optimisation_sections.cc allocation_sections.cc)
 
 # The vendored chart library (third_party/vega/), compiled into the binary so
 # that it alone writes a page that needs no network.

@@ -61,6 +61,9 @@ SectionBuilder FindSectionBuilder(const std::string& study_type) {
       {"budget", &BudgetSections},
       {"layouts", &LayoutSections},
       {"sweep", &SweepSections},
+      {"scenarios", &ScenarioSections},
+      {"layout_optimisation", &LayoutOptimisationSections},
+      {"allocation", &AllocationSections},
   };
   const auto it = kBuilders.find(study_type);
   return it == kBuilders.end() ? nullptr : it->second;
@@ -225,6 +228,100 @@ std::string WithUncertainty(const CsvTable& table, std::size_t row, const std::s
     }
   }
   return out;
+}
+
+std::string ValueWithU(const CsvTable& table, std::size_t row, const std::string& column,
+                       int decimals, const std::string& unit) {
+  const auto c = table.Column(column);
+  const std::optional<double> value = c ? table.OptionalNumber(row, *c) : std::nullopt;
+  if (!value) return "";
+  const std::string suffix = unit.empty() ? "" : " " + HtmlEscape(unit);
+  std::string out = Fixed(*value, decimals);
+  const auto u = table.Column(column + "_u");
+  if (const auto u_value = u ? table.OptionalNumber(row, *u) : std::nullopt) {
+    return out + " ± " + Fixed(*u_value, decimals) + suffix;
+  }
+  const auto lo = table.Column(column + "_ci_lo");
+  const auto hi = table.Column(column + "_ci_hi");
+  const auto l = lo ? table.OptionalNumber(row, *lo) : std::nullopt;
+  const auto h = hi ? table.OptionalNumber(row, *hi) : std::nullopt;
+  if (l && h) out += " [" + Fixed(*l, decimals) + ", " + Fixed(*h, decimals) + "]";
+  return out + suffix;
+}
+
+std::string SignedWithCi(const CsvTable& table, std::size_t row, const std::string& column,
+                         int decimals, const std::string& unit) {
+  const auto c = table.Column(column);
+  const std::optional<double> value = c ? table.OptionalNumber(row, *c) : std::nullopt;
+  if (!value) return "";
+  auto signed_text = [&](double v) {
+    const std::string text = Fixed(v, decimals);
+    return (v > 0 && text.find_first_not_of("0.") != std::string::npos ? "+" : "") + text;
+  };
+  std::string out = signed_text(*value);
+  const auto lo = table.Column(column + "_ci_lo");
+  const auto hi = table.Column(column + "_ci_hi");
+  const auto l = lo ? table.OptionalNumber(row, *lo) : std::nullopt;
+  const auto h = hi ? table.OptionalNumber(row, *hi) : std::nullopt;
+  if (l && h) out += " [" + signed_text(*l) + ", " + signed_text(*h) + "]";
+  return out + (unit.empty() ? "" : " " + HtmlEscape(unit));
+}
+
+int IntervalSign(const CsvTable& table, std::size_t row, const std::string& column) {
+  const auto lo = table.Column(column + "_ci_lo");
+  const auto hi = table.Column(column + "_ci_hi");
+  const auto l = lo ? table.OptionalNumber(row, *lo) : std::nullopt;
+  const auto h = hi ? table.OptionalNumber(row, *hi) : std::nullopt;
+  if (!l || !h) return 0;
+  if (*h < 0) return -1;
+  if (*l > 0) return 1;
+  return 0;
+}
+
+std::string HtmlTableBlock(const std::string& title, const std::vector<std::string>& header,
+                           const std::vector<std::vector<std::string>>& rows, bool collapsed) {
+  std::string html = "<table class=\"data\"><thead><tr>";
+  for (const std::string& h : header) html += "<th>" + h + "</th>";
+  html += "</tr></thead><tbody>";
+  for (const auto& row : rows) {
+    html += "<tr>";
+    for (const std::string& cell : row) html += "<td>" + cell + "</td>";
+    html += "</tr>";
+  }
+  html += "</tbody></table>";
+  if (collapsed) {
+    return "<details class=\"table-block\"><summary>" + HtmlEscape(title) + " (" +
+           std::to_string(rows.size()) + " rows)</summary><div class=\"table-wrap\">" + html +
+           "</div></details>";
+  }
+  return "<div class=\"table-block\"><h3>" + HtmlEscape(title) +
+         "</h3><div class=\"table-wrap\">" + html + "</div></div>";
+}
+
+RobustRange RobustIntervalRange(const std::vector<std::string>& labels,
+                                const std::vector<double>& lo, const std::vector<double>& hi) {
+  RobustRange range;
+  std::vector<double> extents;
+  for (std::size_t i = 0; i < lo.size(); ++i) {
+    range.lo = std::min({range.lo, lo[i], hi[i]});
+    range.hi = std::max({range.hi, lo[i], hi[i]});
+    const double extent = std::max(std::abs(lo[i]), std::abs(hi[i]));
+    if (extent > 0) extents.push_back(extent);
+  }
+  if (extents.size() < 3) return range;
+  std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+  // Four times the median row's reach keeps every ordinary row whole and
+  // still shows where an outlier leaves the axis.
+  const double cap = 4.0 * extents[extents.size() / 2];
+  if (range.hi <= cap && range.lo >= -cap) return range;
+  range.lo = std::max(range.lo, -cap);
+  range.hi = std::min(range.hi, cap);
+  for (std::size_t i = 0; i < lo.size(); ++i) {
+    if (std::min(lo[i], hi[i]) < range.lo || std::max(lo[i], hi[i]) > range.hi) {
+      range.cut.push_back(labels[i]);
+    }
+  }
+  return range;
 }
 
 JsonValue ReferenceHoleValues(const ReportContext& context, const JsonValue* holes,

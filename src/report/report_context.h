@@ -83,6 +83,9 @@ std::vector<ReportSection> MonteCarloSections(const ReportContext& context);
 std::vector<ReportSection> BudgetSections(const ReportContext& context);
 std::vector<ReportSection> LayoutSections(const ReportContext& context);
 std::vector<ReportSection> SweepSections(const ReportContext& context);
+std::vector<ReportSection> ScenarioSections(const ReportContext& context);
+std::vector<ReportSection> LayoutOptimisationSections(const ReportContext& context);
+std::vector<ReportSection> AllocationSections(const ReportContext& context);
 std::vector<ReportSection> GenericSections(const ReportContext& context);
 
 // Shared pieces.
@@ -132,6 +135,48 @@ std::string WithUncertainty(const CsvTable& table, std::size_t row, const std::s
 // the manifest) for a coordinate beyond kMaxLengthMm, as no study can give.
 JsonValue ReferenceHoleValues(const ReportContext& context, const JsonValue* holes,
                               const std::string& layout);
+// Compact HTML for a table cell: "x ± u unit", or "x [lo, hi] unit" when the
+// table has no u for the row, or "x unit"; empty for an empty cell. The
+// number is shown at `decimals`.
+std::string ValueWithU(const CsvTable& table, std::size_t row, const std::string& column,
+                       int decimals, const std::string& unit);
+// A paired difference: "+x [lo, hi] unit" (signed), from `column` and
+// `column`_ci_lo/_ci_hi; empty for an empty cell.
+std::string SignedWithCi(const CsvTable& table, std::size_t row, const std::string& column,
+                         int decimals, const std::string& unit);
+// Whether `column`'s interval [`column`_ci_lo, _ci_hi] of the row lies wholly
+// below (-1) or above (+1) zero; 0 when it holds zero or is missing.
+int IntervalSign(const CsvTable& table, std::size_t row, const std::string& column);
+// A table of HTML cells, in a block that scrolls sideways within the page
+// (never wider than the viewport); `collapsed` puts it in a closed
+// <details> whose summary is `title`.
+std::string HtmlTableBlock(const std::string& title, const std::vector<std::string>& header,
+                           const std::vector<std::vector<std::string>>& rows, bool collapsed);
+// An axis range for intervals [lo_i, hi_i] (and zero) that one far outlier
+// cannot stretch: the span of all ends unless the largest |end| exceeds
+// 4 x the median row extent, then cut there. `cut` lists the rows (their
+// labels) left partly off the axis.
+struct RobustRange {
+  double lo = 0, hi = 0;
+  std::vector<std::string> cut;
+};
+RobustRange RobustIntervalRange(const std::vector<std::string>& labels,
+                                const std::vector<double>& lo, const std::vector<double>& hi);
+// The rows of a forest plot: `table` (read as `dataset`), one row per
+// `label` value but `exclude_label` (the reference, its difference 0 by
+// definition), kept where each `keep` column equals its value; the paired
+// difference `diff` with `diff`_ci_lo / _ci_hi.
+struct ForestRows {
+  const CsvTable* table = nullptr;
+  std::string dataset, label, exclude_label, diff;
+  std::vector<std::pair<std::string, std::string>> keep;
+  bool lower_is_better = true;
+};
+// One panel of a forest plot (a Vega-Lite unit spec; several go in a
+// vconcat). The labels of rows left partly off the axis are appended to
+// `cut_note`.
+JsonValue ForestPanel(const ForestRows& rows, const std::string& x_title,
+                      const std::string& panel_title, std::string* cut_note);
 // Plot size with equal scales on x and y for points spanning the ranges.
 std::pair<int, int> EqualAspectSize(double x_span, double y_span, int max_width, int max_height);
 // The bounding box (x_min, x_max, y_min, y_max) of x_mm / y_mm of a table

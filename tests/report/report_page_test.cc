@@ -408,6 +408,63 @@ TEST_F(ReportCommandTest, EveryChartTemplateReadsItsData) {
   ExpectChartsReadTheirData(directory_ / "layouts", with_run(layout_titles));
 }
 
+// The decision studies have pages of their own (they once showed every CSV
+// as a table, "No headline figures in this folder"): answers first, each
+// with a unit and an uncertainty, and charts that read their data.
+TEST_F(ReportCommandTest, DecisionStudiesHaveTheirOwnPages) {
+  const std::vector<std::string> run = {"position_3d (mm)", "position_inplane (mm)",
+                                        "position_normal (mm)", "normality_angle (deg)", "rotation_angle (deg)",
+                                        "Panel map", "Loop outcomes", "Calibration"};
+  auto with_run = [&](std::vector<std::string> titles) {
+    titles.insert(titles.end(), run.begin(), run.end());
+    return titles;
+  };
+  Run("scenarios", directory_ / "scenarios");
+  ExpectChartsReadTheirData(directory_ / "scenarios",
+                            with_run({"Paired differences against baseline",
+                                      "Panel map per scenario: position_inplane p95"}));
+  Run("layout_optimisation", directory_ / "layout_optimisation");
+  ExpectChartsReadTheirData(
+      directory_ / "layout_optimisation",
+      with_run({"Reference holes of every verified layout", "Verified layouts against workpiece",
+                "Search: every layout", "Panel map, recommended layout"}));
+  for (const std::string study : {"scenarios", "layout_optimisation"}) {
+    const std::string html = ReadWholeFile(directory_ / study / "report.html");
+    EXPECT_EQ(html.find("no charts for study type"), std::string::npos) << study;
+    EXPECT_EQ(html.find("No headline figures"), std::string::npos) << study;
+    const std::size_t first = html.find("<li class=\"headline\"");
+    ASSERT_NE(first, std::string::npos) << study;
+    const std::string headline = html.substr(first, html.find("</li>", first) - first);
+    // 12 samples are too few for a batch-means u: the interval stands for it.
+    EXPECT_TRUE(headline.find(" ± ") != std::string::npos || headline.find(" [") != std::string::npos)
+        << headline;
+    EXPECT_TRUE(headline.find(" mm") != std::string::npos || headline.find(" %") != std::string::npos)
+        << headline;
+  }
+}
+
+TEST(ReportPageTest, AllocationPageAnswersWithTheFreshSeedCheck) {
+  ReportFiles files;
+  files["manifest.json"] = R"({"study_name": "a", "study_type": "allocation"})";
+  files["cost_allocation.csv"] =
+      "item,kind,value,value_u,ci_lo,ci_hi,lower_bound,upper_bound,cost_model,cost,cost_u,status\n"
+      "errors.reference_holes.position_mm.max,parameter,0.1724609375,0.00237,0.1678,0.1771,0.05,"
+      "0.3,0 + 2/t,11.5968,0.1594,confirmed\n"
+      "total_cost,total,,,,,,,,25.7594,0.2485,confirmed\n"
+      "target_conformance_pct,target,99,,,,,,,,,95 % interval's lower end\n"
+      "holes_conformance_pct_fresh_seed_2,conformance,99.2,0.04,99.12,99.28,,,,,,meets the target\n";
+  const std::string html = BuildReportHtml(files, "f");
+  EXPECT_EQ(html.find("no charts for study type"), std::string::npos);
+  EXPECT_NE(html.find("errors.reference_holes.position_mm.max = <b><span class=\"value\">0.1725"
+                      "</span> ± 0.0024 [0.1678, 0.1771] mm</b>, cost 11.60 ± 0.16"),
+            std::string::npos);
+  EXPECT_NE(html.find("Fresh-seed check: <b><span class=\"value\">99.20</span> ± 0.04 [99.12, "
+                      "99.28] %</b> of holes within every limit, against 99 %"),
+            std::string::npos);
+  EXPECT_NE(html.find("Total cost <b><span class=\"value\">25.76</span> ± 0.25</b>"),
+            std::string::npos);
+}
+
 // Replaces the first `from` in `file` of `folder` by `to`.
 void EditFile(const fs::path& file, const std::string& from, const std::string& to) {
   std::string text = ReadWholeFile(file);
@@ -533,10 +590,10 @@ TEST(CsvTableTest, FieldNamesAreSafeForVegaLiteAndDistinct) {
 TEST(ReportPageTest, UnknownStudyTypeFallsBackToTablesOfEveryCsv) {
   ReportFiles files;
   files["manifest.json"] =
-      R"({"study_name": "future", "study_type": "scenarios", "reports": ["scenarios.csv"]})";
+      R"({"study_name": "future", "study_type": "future_type", "reports": ["scenarios.csv"]})";
   files["scenarios.csv"] = "scenario,p95_mm\nhot <shop>,0.25\n";
   const std::string html = BuildReportHtml(files, "f");
-  EXPECT_NE(html.find("no charts for study type 'scenarios'"), std::string::npos);
+  EXPECT_NE(html.find("no charts for study type 'future_type'"), std::string::npos);
   EXPECT_NE(html.find("<td>hot &lt;shop&gt;</td><td>0.25</td>"), std::string::npos);
   files["manifest.json"] = R"({"study_name": "x"})";
   EXPECT_THROW(BuildReportHtml(files, "f"), InputError);

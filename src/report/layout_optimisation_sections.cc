@@ -1,0 +1,351 @@
+// layout_optimisation: the recommended layout first (and any verified
+// layout that beats it), a table of the verified layouts, the layouts on
+// the surface with its zones, their paired differences, the search's
+// objective (against k when k is a range) and the winner's panel map; the
+// workpiece layout's run below.
+#include <algorithm>
+#include <set>
+
+#include "io/input_error.h"
+#include "io/input_limits.h"
+#include "io/number_format.h"
+#include "report/report_context.h"
+
+namespace posebudget {
+namespace {
+
+struct Layouts {
+  const CsvTable* table = nullptr;
+  std::vector<std::string> names;    // file order; the first is the workpiece layout
+  std::vector<std::string> metrics;  // file order
+  std::string winner;                // may be empty (no layout verified as winner)
+  std::size_t Row(const std::string& layout, const std::string& metric) const {
+    return *table->FindRow({{"layout", layout}, {"metric", metric}});
+  }
+  std::string Cell(const std::string& layout, const std::string& column) const {
+    return table->Cell(Row(layout, metrics.front()), table->RequireColumn(column));
+  }
+};
+
+Layouts ReadLayouts(const ReportContext& context) {
+  Layouts s;
+  s.table = &context.RequireTable("layout_optimisation.csv");
+  const CsvTable& t = *s.table;
+  for (const char* c : {"layout", "role", "k", "winner", "metric", "unit", "p95", "p95_diff",
+                        "p95_diff_ci_lo", "p95_diff_ci_hi", "holes_conformance_pct"}) {
+    t.RequireColumn(c);
+  }
+  t.CheckNumbers({"k", "objective_mm", "n", "mean", "p95", "p95_u", "p95_ci_lo", "p95_ci_hi",
+                  "holes_conformance_pct", "holes_conformance_pct_u", "p95_diff", "p95_diff_u",
+                  "p95_diff_ci_lo", "p95_diff_ci_hi", "holes_conformance_diff_pct",
+                  "holes_conformance_diff_pct_ci_lo", "holes_conformance_diff_pct_ci_hi"});
+  const std::size_t layout_c = t.RequireColumn("layout"), metric_c = t.RequireColumn("metric");
+  for (std::size_t r = 0; r < t.row_count(); ++r) {
+    const std::string name = t.Cell(r, layout_c), metric = t.Cell(r, metric_c);
+    if (std::find(s.names.begin(), s.names.end(), name) == s.names.end()) s.names.push_back(name);
+    if (std::find(s.metrics.begin(), s.metrics.end(), metric) == s.metrics.end()) {
+      s.metrics.push_back(metric);
+    }
+    if (t.Cell(r, t.RequireColumn("winner")) == "true") s.winner = name;
+  }
+  if (s.names.empty()) {
+    throw InputError(t.name() + ":1: no rows, only the header: a layout_optimisation report "
+                                "lists at least the workpiece layout (cut short or edited by hand?)");
+  }
+  return s;
+}
+
+std::string Described(const Layouts& s, const std::string& name) {
+  return "<b>" + HtmlEscape(name) + "</b> (" + HtmlEscape(s.Cell(name, "role")) + ", " +
+         HtmlEscape(s.Cell(name, "k")) + " reference holes)";
+}
+
+void AddHeadlines(const ReportContext& context, const Layouts& s) {
+  const CsvTable& t = *s.table;
+  const std::string& metric = s.metrics.front();
+  const std::string unit = " " + t.Cell(s.Row(s.names.front(), metric), t.RequireColumn("unit"));
+  auto headline = [&](const std::string& name, const std::string& lead, const std::string& tail) {
+    const std::size_t r = s.Row(name, metric);
+    Headline h;
+    h.text_html = lead + ": " + HtmlEscape(metric) + " panel p95 <b>" +
+                  WithUncertainty(t, r, "p95", 4, unit) + "</b>, " +
+                  SignedWithCi(t, r, "p95_diff", 4, unit.substr(1)) + " against " +
+                  HtmlEscape(s.names.front()) + " (" +
+                  (IntervalSign(t, r, "p95_diff") < 0   ? "better"
+                   : IntervalSign(t, r, "p95_diff") > 0 ? "worse"
+                                                         : "no difference resolved") +
+                  "); holes within every limit " + ValueWithU(t, r, "holes_conformance_pct", 2, "%") +
+                  tail;
+    h.source = "layout_optimisation.csv";
+    h.match = {{"layout", name}, {"metric", metric}};
+    h.column = "p95";
+    h.value = t.Cell(r, t.RequireColumn("p95"));
+    h.decimals = 4;
+    context.headlines.push_back(h);
+  };
+  if (s.winner.empty()) return;
+  headline(s.winner, "Recommended layout " + Described(s, s.winner), "");
+  // A verified layout whose interval lies wholly below the winner's beats
+  // it (the CSV has differences against the workpiece layout only, so this
+  // is the conservative reading).
+  const std::size_t w = s.Row(s.winner, metric);
+  const double winner_lo = t.Number(w, t.RequireColumn("p95_diff_ci_lo"));
+  for (const std::string& name : s.names) {
+    if (name == s.winner) continue;
+    const std::size_t r = s.Row(name, metric);
+    const auto hi = t.OptionalNumber(r, t.RequireColumn("p95_diff_ci_hi"));
+    if (!hi || *hi >= winner_lo) continue;
+    headline(name, "Beats the recommended layout: " + Described(s, name),
+             "; its interval lies wholly below the recommended layout's");
+  }
+}
+
+std::string AnswerTable(const Layouts& s) {
+  const CsvTable& t = *s.table;
+  std::vector<std::string> header = {"layout", "role", "holes", "objective (mm)",
+                                     "holes within every limit", "difference (pp)"};
+  for (const std::string& metric : s.metrics) {
+    const std::string unit = HtmlEscape(t.Cell(s.Row(s.names.front(), metric), t.RequireColumn("unit")));
+    header.push_back(HtmlEscape(metric) + " p95 (" + unit + ")");
+    header.push_back("p95 difference (" + unit + ")");
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& name : s.names) {
+    const std::size_t r = s.Row(name, s.metrics.front());
+    const auto objective = t.Column("objective_mm");
+    std::vector<std::string> row = {
+        "<b>" + HtmlEscape(name) + "</b>" + (name == s.winner ? " (recommended)" : ""),
+        HtmlEscape(s.Cell(name, "role")), HtmlEscape(s.Cell(name, "k")),
+        objective && t.OptionalNumber(r, *objective) ? Fixed(t.Number(r, *objective), 4) : "",
+        ValueWithU(t, r, "holes_conformance_pct", 2, "%"),
+        SignedWithCi(t, r, "holes_conformance_diff_pct", 2, "")};
+    for (const std::string& metric : s.metrics) {
+      const std::size_t m = s.Row(name, metric);
+      row.push_back(ValueWithU(t, m, "p95", 4, ""));
+      row.push_back(SignedWithCi(t, m, "p95_diff", 4, ""));
+    }
+    rows.push_back(std::move(row));
+  }
+  return HtmlTableBlock("Verified layouts (Monte Carlo on the same samples)", header, rows, false);
+}
+
+const char* kSurfaceTemplate = R"json({
+  "width": "@WIDTH@", "height": "@HEIGHT@",
+  "layer": [
+    {"data": {"values": "@ZONES@"},
+     "mark": {"type": "line", "color": "#8c8c8c", "strokeWidth": 1.2},
+     "encoding": {"x": {"field": "u", "type": "quantitative", "title": "u on the surface (mm)", "scale": {"domain": "@UDOMAIN@", "nice": false}},
+                  "y": {"field": "v", "type": "quantitative", "title": "v on the surface (mm)", "scale": {"domain": "@VDOMAIN@", "nice": false}},
+                  "detail": {"field": "zone"}, "order": {"field": "order"},
+                  "strokeDash": {"field": "allowed", "type": "nominal", "title": "zone",
+                                 "scale": {"domain": ["allowed zone", "other zone"], "range": [[1, 0], [4, 3]]}}}},
+    {"data": {"name": "layout_optimisation_holes.csv"},
+     "mark": {"type": "point", "filled": true, "opacity": 0.9, "tooltip": true},
+     "encoding": {"x": {"field": "u_mm", "type": "quantitative"}, "y": {"field": "v_mm", "type": "quantitative"},
+                  "color": {"field": "layout", "type": "nominal", "title": "layout", "sort": "@NAMES@"},
+                  "size": {"condition": {"test": "@IS_WINNER@", "value": 260}, "value": 90},
+                  "tooltip": [{"field": "layout"}, {"field": "hole_id", "title": "hole"}, {"field": "zone"},
+                              {"field": "u_mm", "format": ".1f"}, {"field": "v_mm", "format": ".1f"}]}}
+  ]
+})json";
+
+// The verified layouts' reference holes on the developed surface (u, v),
+// with the surface's zones from the manifest.
+ChartBlock SurfaceChart(const ReportContext& context, const Layouts& s) {
+  const CsvTable& holes = context.RequireTable("layout_optimisation_holes.csv");
+  holes.CheckNumbers({"u_mm", "v_mm", "x_mm", "y_mm", "z_mm"});
+  Extent extent;
+  const std::size_t u = holes.RequireColumn("u_mm"), v = holes.RequireColumn("v_mm");
+  for (std::size_t r = 0; r < holes.row_count(); ++r) {
+    extent.Add(holes.BoundedNumber(r, u, kMaxLengthMm, "mm"),
+               holes.BoundedNumber(r, v, kMaxLengthMm, "mm"));
+  }
+  std::set<std::string> allowed;
+  if (const JsonValue* z = context.manifest().FindPath("resolved_study.layout_optimisation.zones");
+      z && z->is_array()) {
+    for (const JsonValue& name : z->items()) if (name.is_string()) allowed.insert(name.string());
+  }
+  JsonValue zones = JsonValue::MakeArray();
+  const JsonValue* list = context.manifest().FindPath("resolved_study.workpiece.surface.zones");
+  for (const JsonValue& zone : list && list->is_array() ? list->items() : std::vector<JsonValue>{}) {
+    const JsonValue* name = zone.Find("name");
+    const JsonValue* polygon = zone.Find("polygon_uv_mm");
+    if (!name || !name->is_string() || !polygon || !polygon->is_array()) continue;
+    const std::size_t n = polygon->items().size();
+    for (std::size_t i = 0; i <= n && n > 0; ++i) {  // closed: the first corner again
+      const JsonValue& p = polygon->items()[i % n];
+      if (!p.is_array() || p.items().size() < 2 || !p.items()[0].is_number() ||
+          !p.items()[1].is_number() || std::abs(p.items()[0].number()) > kMaxLengthMm ||
+          std::abs(p.items()[1].number()) > kMaxLengthMm) {
+        break;
+      }
+      JsonValue corner = JsonValue::MakeObject();
+      corner.Set("zone", name->string());
+      corner.Set("order", static_cast<double>(i));
+      corner.Set("u", p.items()[0]);
+      corner.Set("v", p.items()[1]);
+      corner.Set("allowed", allowed.count(name->string()) ? "allowed zone" : "other zone");
+      extent.Add(p.items()[0].number(), p.items()[1].number());
+      zones.Push(std::move(corner));
+    }
+  }
+  const double margin = 0.06 * std::max(extent.x_max - extent.x_min, extent.y_max - extent.y_min) + 1.0;
+  const auto [width, height] = EqualAspectSize(extent.x_max - extent.x_min + 2 * margin,
+                                               extent.y_max - extent.y_min + 2 * margin, 520, 560);
+  JsonValue names = JsonValue::MakeArray();
+  for (const std::string& n : s.names) names.Push(n);
+  ChartBlock chart;
+  chart.title = "Reference holes of every verified layout, on the surface";
+  chart.how_to_read_html =
+      "The developed surface (u, v in mm; the workpiece's surface coordinates), its zones "
+      "(solid: a zone the search may place holes in; dashed: another zone) and the reference "
+      "holes of each verified layout; the large marks are the recommended layout" +
+      (s.winner.empty() ? std::string() : " (" + HtmlEscape(s.winner) + ")") +
+      ". The drill holes and their keep-out circles are not drawn: the report gives the drill "
+      "holes in x, y only.";
+  chart.spec = SpecFromTemplate(
+      kSurfaceTemplate,
+      {{"WIDTH", width}, {"HEIGHT", height}, {"ZONES", zones}, {"NAMES", names},
+       {"UDOMAIN", JsonArray({extent.x_min - margin, extent.x_max + margin})},
+       {"VDOMAIN", JsonArray({extent.y_min - margin, extent.y_max + margin})},
+       {"IS_WINNER", "datum.layout === " + VegaString(s.winner)}});
+  chart.datasets = {"layout_optimisation_holes.csv"};
+  return chart;
+}
+
+ChartBlock DifferenceChart(const Layouts& s) {
+  const CsvTable& t = *s.table;
+  std::string cut;
+  JsonValue panels = JsonValue::MakeArray();
+  for (const std::string& metric : s.metrics) {
+    const std::string unit = t.Cell(s.Row(s.names.front(), metric), t.RequireColumn("unit"));
+    ForestRows p95{&t, "layout_optimisation.csv", "layout", s.names.front(), "p95_diff",
+                   {{"metric", metric}}, true};
+    panels.Push(ForestPanel(p95, "panel p95 minus " + s.names.front() + "'s (" + unit + ")",
+                            metric + ": panel p95", &cut));
+  }
+  ForestRows yield{&t, "layout_optimisation.csv", "layout", s.names.front(),
+                   "holes_conformance_diff_pct", {{"metric", s.metrics.front()}}, false};
+  panels.Push(ForestPanel(yield, "holes within every limit, minus " + s.names.front() + "'s (pp)",
+                          "Holes within every limit", &cut));
+  ChartBlock chart;
+  chart.title = "Verified layouts against " + s.names.front();
+  chart.how_to_read_html =
+      "Every layout ran on the same samples, so the differences are paired: point = difference, "
+      "line = its 95 % paired interval. Green: better, red: worse, grey: the interval holds zero "
+      "(no difference resolved).";
+  if (!cut.empty()) chart.how_to_read_html += " Off the axis (cut so that it shows the rest): " + cut + ".";
+  JsonValue spec = JsonValue::MakeObject();
+  spec.Set("vconcat", std::move(panels));
+  spec.Set("spacing", 18);
+  chart.spec = std::move(spec);
+  chart.datasets = {"layout_optimisation.csv"};
+  return chart;
+}
+
+const char* kSearchTemplate = R"json({
+  "data": {"name": "layout_search.csv"},
+  "transform": [{"calculate": "'k = ' + datum.k + ', rank ' + datum.rank", "as": "candidate"}],
+  "width": 480, "height": {"step": 24},
+  "layer": [
+    {"mark": {"type": "point", "filled": true, "size": 80, "tooltip": true},
+     "encoding": {"y": {"field": "candidate", "type": "nominal", "sort": null, "title": null},
+                  "x": {"field": "objective_mm", "type": "quantitative", "scale": {"zero": false},
+                        "axis": {"format": ".4f", "tickCount": 5},
+                        "title": "first-order objective (mm; lower is better)"},
+                  "color": {"field": "converged", "type": "nominal", "title": "converged"}}},
+    "@...WORKPIECE@"
+  ]
+})json";
+
+const char* kObjectiveAgainstK = R"json({
+  "data": {"name": "layout_search.csv"},
+  "width": 480, "height": 240,
+  "mark": {"type": "line", "point": true, "tooltip": true},
+  "encoding": {"x": {"field": "k", "type": "ordinal", "title": "reference holes k"},
+               "y": {"field": "objective_mm", "type": "quantitative", "aggregate": "min", "scale": {"zero": false},
+                     "title": "best first-order objective (mm)"}}
+})json";
+
+std::vector<ChartBlock> SearchCharts(const ReportContext& context, const Layouts& s) {
+  std::vector<ChartBlock> charts;
+  const CsvTable* search = context.Table("layout_search.csv");
+  if (!search || search->row_count() == 0) return charts;
+  search->CheckNumbers({"k", "rank", "start", "objective_mm", "max_violation_mm"});
+  std::set<std::string> ks;
+  for (std::size_t r = 0; r < search->row_count(); ++r) ks.insert(search->Cell(r, search->RequireColumn("k")));
+  if (ks.size() > 1) {
+    ChartBlock k;
+    k.title = "Objective against the number of reference holes";
+    k.how_to_read_html = "The best first-order objective the search found for each k (layout_search.csv).";
+    k.spec = SpecFromTemplate(kObjectiveAgainstK);
+    k.datasets = {"layout_search.csv"};
+    charts.push_back(std::move(k));
+  }
+  JsonValue workpiece = JsonValue::MakeArray();
+  const auto objective = s.table->Column("objective_mm");
+  const std::size_t w = s.Row(s.names.front(), s.metrics.front());
+  if (objective && s.table->OptionalNumber(w, *objective)) {
+    workpiece.Push(SpecFromTemplate(
+        R"json({"data": {"values": [{}]}, "mark": {"type": "rule", "color": "#d62728", "strokeDash": [5, 3]},
+                "encoding": {"x": {"datum": "@X@"}}})json",
+        {{"X", s.table->Number(w, *objective)}}));
+  }
+  ChartBlock chart;
+  chart.title = "Search: every layout the starts ended on";
+  chart.how_to_read_html =
+      "The first-order objective of each distinct layout the search's starts converged to, best "
+      "first; the dashed red line is the workpiece layout's. Starts that end on the same value "
+      "found the same optimum.";
+  chart.spec = SpecFromTemplate(kSearchTemplate, {{"WORKPIECE", workpiece}});
+  chart.datasets = {"layout_search.csv"};
+  charts.push_back(std::move(chart));
+  return charts;
+}
+
+// The winner's reference holes (from layout_optimisation_holes.csv) for its panel map.
+JsonValue WinnerHoles(const ReportContext& context, const std::string& winner) {
+  JsonValue values = JsonValue::MakeArray();
+  const CsvTable& holes = context.RequireTable("layout_optimisation_holes.csv");
+  for (std::size_t r = 0; r < holes.row_count(); ++r) {
+    if (holes.Cell(r, holes.RequireColumn("layout")) != winner) continue;
+    JsonValue v = JsonValue::MakeObject();
+    v.Set("id", holes.Cell(r, holes.RequireColumn("hole_id")));
+    v.Set("x_mm", holes.BoundedNumber(r, holes.RequireColumn("x_mm"), kMaxLengthMm, "mm"));
+    v.Set("y_mm", holes.BoundedNumber(r, holes.RequireColumn("y_mm"), kMaxLengthMm, "mm"));
+    v.Set("layout", winner);
+    values.Push(std::move(v));
+  }
+  return values;
+}
+
+}  // namespace
+
+std::vector<ReportSection> LayoutOptimisationSections(const ReportContext& context) {
+  const Layouts s = ReadLayouts(context);
+  AddHeadlines(context, s);
+  ReportSection section;
+  section.title = "Reference-hole layout optimisation";
+  section.intro_html =
+      "<p>The search ranks layouts by a first-order objective (the predicted frame error); the "
+      "best candidates, the workpiece's own layout and the user's layouts are then verified by "
+      "Monte Carlo on the same samples. Differences are against the workpiece layout <b>" +
+      HtmlEscape(s.names.front()) + "</b>, paired, with 95 % intervals; pp = percentage points.</p>" +
+      AnswerTable(s);
+  if (context.Table("layout_optimisation_holes.csv")) section.charts.push_back(SurfaceChart(context, s));
+  section.charts.push_back(DifferenceChart(s));
+  for (ChartBlock& chart : SearchCharts(context, s)) section.charts.push_back(std::move(chart));
+  if (context.Table("best_layout_holes.csv") && context.Table("layout_optimisation_holes.csv") &&
+      !s.winner.empty()) {
+    section.charts.push_back(PanelMapChart(context, "best_layout_holes.csv", s.winner,
+                                           WinnerHoles(context, s.winner),
+                                           "Panel map, recommended layout " + s.winner));
+  }
+  std::vector<ReportSection> sections = {std::move(section)};
+  if (context.Table("summary.csv")) {
+    sections.push_back(RunSection(context, "Workpiece layout (" + s.names.front() + "): the run"));
+  }
+  return sections;
+}
+
+}  // namespace posebudget
