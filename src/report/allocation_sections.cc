@@ -2,7 +2,6 @@
 // fresh-seed check against the target, the cost-yield points the search
 // walked and each parameter's path; the fresh run's charts below.
 #include <algorithm>
-#include <cmath>
 
 #include "io/number_format.h"
 #include "report/report_context.h"
@@ -10,27 +9,8 @@
 namespace posebudget {
 namespace {
 
-// Decimals that show two significant digits of `u` (at most 6); for an
-// exact value (u = 0 or none), as the file gives it.
-int DecimalsForU(std::optional<double> u) {
-  if (!u || !(*u > 0)) return -1;
-  return std::clamp(1 - static_cast<int>(std::floor(std::log10(*u))), 0, 6);
-}
-
 std::string Shown(double value, int decimals) {
   return decimals < 0 ? FormatNumber(value) : Fixed(value, decimals);
-}
-
-// The unit of a parameter path: the suffix of its last segment that has one.
-std::string PathUnit(const std::string& path) {
-  for (const char* unit : {"_mm", "_um", "_deg", "_pct", "_k"}) {
-    const std::size_t at = path.rfind(unit);
-    if (at != std::string::npos &&
-        (at + std::string(unit).size() == path.size() || path[at + std::string(unit).size()] == '.')) {
-      return std::string(unit + 1) == "pct" ? "%" : std::string(unit + 1);
-    }
-  }
-  return "";
 }
 
 struct Row {
@@ -94,7 +74,7 @@ void AddHeadlines(const ReportContext& context, const CsvTable& t) {
                     "</b> (the study's cost units): " + HtmlEscape(row.Text("status"));
       h.column = "cost";
     } else if (kind == "parameter") {
-      h.text_html = HtmlEscape(item) + " = <b>" + ValueText(row, PathUnit(item), true) +
+      h.text_html = HtmlEscape(item) + " = <b>" + ValueText(row, UnitOfPath(item), true) +
                     "</b>, cost " + CostText(row);
       h.column = "value";
     } else {
@@ -117,7 +97,7 @@ std::string AllocationTable(const CsvTable& t) {
       bounds = FormatNumber(*row.Get("lower_bound")) + " to " + FormatNumber(*row.Get("upper_bound"));
     }
     rows.push_back({"<code>" + HtmlEscape(item) + "</code>", HtmlEscape(kind),
-                    ValueText(row, kind == "conformance" || kind == "target" ? "%" : PathUnit(item), false),
+                    ValueText(row, kind == "conformance" || kind == "target" ? "%" : UnitOfPath(item), false),
                     bounds, HtmlEscape(row.Text("cost_model")), CostText(row),
                     HtmlEscape(row.Text("status"))});
   }

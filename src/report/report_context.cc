@@ -7,6 +7,7 @@
 #include <regex>
 #include <set>
 #include <stdexcept>
+#include <tuple>
 
 #include "io/input_error.h"
 #include "io/input_limits.h"
@@ -322,6 +323,36 @@ RobustRange RobustIntervalRange(const std::vector<std::string>& labels,
     }
   }
   return range;
+}
+
+int DecimalsForU(std::optional<double> u) {
+  if (!u || !(*u > 0)) return -1;
+  return std::clamp(1 - static_cast<int>(std::floor(std::log10(*u))), 0, 6);
+}
+
+std::string UnitOfPath(const std::string& path) {
+  for (const std::string unit : {"_mm", "_um", "_deg", "_pct"}) {
+    const std::size_t at = path.rfind(unit);
+    if (at == std::string::npos) continue;
+    const std::size_t end = at + unit.size();
+    if (end == path.size() || path[end] == '.') return unit == "_pct" ? "%" : unit.substr(1);
+  }
+  return "";
+}
+
+std::string LoopTolerances(const JsonValue& manifest) {
+  const JsonValue* c = manifest.FindPath("resolved_study.compensation");
+  if (!c || !c->is_object()) return "";
+  std::string out;
+  for (const auto& [key, label, unit] :
+       {std::tuple<const char*, const char*, const char*>{"position_tolerance_mm", "δp = ", " mm"},
+        {"angle_tolerance_deg", "δr = ", " deg"},
+        {"max_iterations", "at most ", " corrections"}}) {
+    const JsonValue* v = c->Find(key);
+    if (!v || !v->is_number()) continue;
+    out += (out.empty() ? "" : ", ") + std::string(label) + v->number_text() + unit;
+  }
+  return out;
 }
 
 JsonValue ReferenceHoleValues(const ReportContext& context, const JsonValue* holes,

@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -177,6 +178,22 @@ struct ForestRows {
 // `cut_note`.
 JsonValue ForestPanel(const ForestRows& rows, const std::string& x_title,
                       const std::string& panel_title, std::string* cut_note);
+// Decimals that show two significant digits of `u` (at most 6); -1 when
+// there is no u or it is 0 (an exact value: show it as the file gives it).
+int DecimalsForU(std::optional<double> u);
+// The unit of a parameter path from its last segment with one ("_mm",
+// "_um", "_deg", "_pct" as "%"), e.g. "mm" for
+// errors.reference_holes.position_mm.max; "" if none.
+std::string UnitOfPath(const std::string& path);
+// "δp = 0.2 mm, δr = 1 deg, at most 5 corrections": the compensation loop's
+// tolerances from the manifest's resolved study, which every figure
+// depends on; "" when the manifest has none.
+std::string LoopTolerances(const JsonValue& manifest);
+// The run's inputs (robot, tracker, cell, error sources with their
+// distributions, loop tolerances, spec, samples, seed, the type's own
+// settings) from the manifest's resolved study: a collapsed table; "" for a
+// manifest without one.
+std::string InputsHtml(const JsonValue& manifest);
 // Plot size with equal scales on x and y for points spanning the ranges.
 std::pair<int, int> EqualAspectSize(double x_span, double y_span, int max_width, int max_height);
 // The bounding box (x_min, x_max, y_min, y_max) of x_mm / y_mm of a table

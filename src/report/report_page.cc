@@ -37,6 +37,10 @@ code, .mono { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-
 .chart-error { color: #b00020; font-weight: 600; }
 .note { color: var(--muted); font-style: italic; }
 .warnings li { color: #8a4b00; }
+.table-wrap { overflow-x: auto; max-width: 100%; }
+details.table-block { margin: 8px 0 12px; }
+details.table-block summary { cursor: pointer; font-weight: 600; }
+.depends { color: var(--muted); margin: -8px 0 14px; }
 @media print {
   body { max-width: none; padding: 0; font-size: 11px; }
   .chart-block, .table-block, .headlines, table.limits { break-inside: avoid; page-break-inside: avoid; }
@@ -301,12 +305,17 @@ std::string BuildReportHtml(const ReportFiles& files, const std::string& folder)
       f && f->is_number() && f->number() > 0) {
     FactRow(html, "calibration failures", HtmlEscape(f->number_text()) + " samples");
   }
-  html += "</table>\n";
+  html += "</table>\n" + InputsHtml(manifest) + "\n";
 
   html += "<h2>Answers</h2>\n<ul class=\"headlines\">";
   for (const Headline& h : context.headlines) html += HeadlineItem(h);
   if (context.headlines.empty()) html += "<li>No headline figures in this folder.</li>";
   html += "</ul>\n";
+  if (const std::string loop = LoopTolerances(manifest); !loop.empty()) {
+    html += "<p class=\"depends\">These figures hold for the loop's " + HtmlEscape(loop) + ", " +
+            HtmlEscape(Text(manifest.Find("samples"))) + " samples and seed " +
+            HtmlEscape(Text(manifest.Find("seed"))) + "; every input is in the table above.</p>\n";
+  }
   html += "<h2>Spec limits</h2>\n" + LimitsTable(manifest) + "\n";
   if (const JsonValue* w = manifest.Find("warnings"); w && w->is_array() && !w->items().empty()) {
     html += "<h3>Warnings</h3><ul class=\"warnings\">";

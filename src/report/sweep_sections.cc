@@ -90,6 +90,50 @@ JsonValue Optional(bool present, const char* layer, const SpecValues& values) {
   return layers;
 }
 
+// The allocation in words: the value at the target's crossing with its u
+// and interval, in the parameter's unit, the verified bracket, and the loop
+// tolerances the answer holds for.
+Headline SweepHeadline(const ReportContext& context, const CsvTable& allocation,
+                       const std::string& path, const std::string& param, double target,
+                       const std::string& target_metric) {
+  const std::string unit = UnitOfPath(path);
+  const std::string suffix = unit.empty() ? "" : " " + unit;
+  const std::size_t largest = allocation.RequireColumn("largest_meeting_" + param);
+  const auto failing = allocation.Column("first_failing_" + param);
+  const auto allocated = allocation.Column("allocated_value");
+  const bool crossing = allocated && allocation.OptionalNumber(0, *allocated);
+  Headline h;
+  h.text_html = HtmlEscape(path) + " may be up to <b>";
+  if (crossing) {
+    const auto u_c = allocation.Column("allocated_value_u");
+    const int d = std::max(DecimalsForU(u_c ? allocation.OptionalNumber(0, *u_c) : std::nullopt), 2);
+    h.text_html += WithUncertainty(allocation, 0, "allocated_value", d, suffix) + "</b>";
+    h.column = "allocated_value";
+    h.decimals = d;
+  } else {
+    h.text_html += ValueSpan(allocation.Number(0, largest), 4) + HtmlEscape(suffix) + "</b>";
+    h.column = "largest_meeting_" + param;
+    h.decimals = 4;
+  }
+  h.text_html += " while " + HtmlEscape(FormatNumber(target)) + " % of " +
+                 (target_metric == "holes" ? std::string("holes meet every limit")
+                                           : "holes meet the " + HtmlEscape(target_metric) + " limit");
+  h.text_html += "; largest value verified to meet it " +
+                 HtmlEscape(Fixed(allocation.Number(0, largest), 4) + suffix);
+  if (failing && allocation.OptionalNumber(0, *failing)) {
+    h.text_html += ", first failing " + HtmlEscape(Fixed(allocation.Number(0, *failing), 4) + suffix);
+  }
+  if (const auto status = allocation.Column("status")) {
+    h.text_html += "; " + HtmlEscape(allocation.Cell(0, *status));
+  }
+  const std::string loop = LoopTolerances(context.manifest());
+  if (!loop.empty()) h.text_html += "; for " + HtmlEscape(loop);
+  h.source = "allocation.csv";
+  if (const auto t = allocation.Column("target")) h.match = {{"target", allocation.Cell(0, *t)}};
+  h.value = allocation.Cell(0, allocation.RequireColumn(h.column));
+  return h;
+}
+
 }  // namespace
 
 std::vector<ReportSection> SweepSections(const ReportContext& context) {
@@ -152,25 +196,8 @@ std::vector<ReportSection> SweepSections(const ReportContext& context) {
     if (l) lo = allocation->OptionalNumber(0, *l);
     if (f) hi = allocation->OptionalNumber(0, *f);
     if (l && lo) {
-      Headline h;
-      std::string text =
-          HtmlEscape(paths[0]) + " may be up to <b>" + ValueSpan(*lo, 4) + "</b> while " +
-          HtmlEscape(FormatNumber(target)) + " % of " +
-          (target_metric == "holes" ? std::string("holes meet every limit")
-                                    : "holes meet the " + HtmlEscape(target_metric) + " limit");
-      if (hi) text += " (bracket [" + Fixed(*lo, 4) + ", " + Fixed(*hi, 4) + "])";
-      if (const auto status = allocation->Column("status")) {
-        text += "; " + HtmlEscape(allocation->Cell(0, *status));
-      }
-      h.text_html = text;
-      h.source = "allocation.csv";
-      if (const auto t = allocation->Column("target")) {
-        h.match = {{"target", allocation->Cell(0, *t)}};
-      }
-      h.column = "largest_meeting_" + params[0];
-      h.value = allocation->Cell(0, *l);
-      h.decimals = 4;
-      context.headlines.push_back(h);
+      context.headlines.push_back(
+          SweepHeadline(context, *allocation, paths[0], params[0], target, target_metric));
     } else if (const auto status = allocation->Column("status")) {
       Headline h;
       h.text_html = "Allocation: " + HtmlEscape(allocation->Cell(0, *status));

@@ -616,5 +616,32 @@ TEST(ReportPageTest, HeadlineCarriesUncertaintyWhenTheSummaryHasIt) {
   EXPECT_NE(html.find("data-value=\"98.5\""), std::string::npos);
 }
 
+// Every page lists the run's inputs (once only a hash) and says which loop
+// tolerances its answers hold for.
+TEST(ReportPageTest, EveryPageShowsItsInputsAndTheLoopTolerances) {
+  ReportFiles files;
+  files["manifest.json"] = R"({"study_name": "i", "study_type": "future_type", "samples": 40,
+      "seed": 7, "reports": [], "resolved_study": {
+        "robot": {"name": "KUKA KR 500", "source": "x"},
+        "tracker": {"name": "AT500", "noise": {"given_as": "mpe"}},
+        "errors": {"robot_kinematics": {"enabled": true, "a_mm": {"normal": 0.6}},
+                   "temperature": {"enabled": false, "delta_k": {"uniform": 2}}},
+        "compensation": {"position_tolerance_mm": 0.05, "angle_tolerance_deg": 0.2,
+                         "max_iterations": 5},
+        "spec": {"position_mm": 0.2}}})";
+  const std::string html = BuildReportHtml(files, "f");
+  for (const char* text :
+       {"<summary>Inputs: robot, tracker, cell, error sources, loop, spec",
+        "<td>robot</td><td>KUKA KR 500</td>", "<td>tracker</td><td>AT500; noise: given_as mpe</td>",
+        "<td>error source robot_kinematics</td><td>a_mm: normal 0.6</td>",
+        "<td>error source temperature</td><td>off; delta_k: uniform 2</td>",
+        "<td>compensation loop</td><td>δp = 0.05 mm, δr = 0.2 deg, at most 5 corrections</td>",
+        "<td>samples</td><td>40</td>", "<td>seed</td><td>7</td>",
+        "These figures hold for the loop's δp = 0.05 mm, δr = 0.2 deg, at most 5 corrections, 40 "
+        "samples and seed 7"}) {
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  }
+}
+
 }  // namespace
 }  // namespace posebudget
