@@ -3,7 +3,7 @@
 target_sources(posebudget_core PRIVATE csv_table.cc report_context.cc report_page.cc
   run_sections.cc budget_sections.cc layout_sections.cc sweep_sections.cc generic_sections.cc
   forest_chart.cc scenario_sections.cc layout_optimisation_sections.cc allocation_sections.cc
-  inputs_section.cc)
+  inputs_section.cc capability_section.cc)
 
 # The vendored chart library (third_party/vega/), compiled into the binary so
 # that it alone writes a page that needs no network.

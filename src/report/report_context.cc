@@ -281,7 +281,7 @@ int IntervalSign(const CsvTable& table, std::size_t row, const std::string& colu
 
 std::string HtmlTableBlock(const std::string& title, const std::vector<std::string>& header,
                            const std::vector<std::vector<std::string>>& rows, bool collapsed) {
-  std::string html = "<table class=\"data\"><thead><tr>";
+  std::string html = "<table class=\"data sortable\"><thead><tr>";
   for (const std::string& h : header) html += "<th>" + h + "</th>";
   html += "</tr></thead><tbody>";
   for (const auto& row : rows) {

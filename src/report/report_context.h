@@ -194,6 +194,10 @@ std::string LoopTolerances(const JsonValue& manifest);
 // settings) from the manifest's resolved study: a collapsed table; "" for a
 // manifest without one.
 std::string InputsHtml(const JsonValue& manifest);
+// Appends to `section` (a run's) the capability tables: Ppk and ppm per
+// axis for the panel against the Ppk target, the worst holes by id; and
+// their headlines (lowest Ppk, bad holes per panel).
+void AddCapability(const ReportContext& context, ReportSection& section);
 // Plot size with equal scales on x and y for points spanning the ranges.
 std::pair<int, int> EqualAspectSize(double x_span, double y_span, int max_width, int max_height);
 // The bounding box (x_min, x_max, y_min, y_max) of x_mm / y_mm of a table

@@ -175,6 +175,50 @@ const char* kRunner = R"json(
 })();
 )json";
 
+// The page's tables: a click on a column head of a sortable table sorts by
+// it (numbers by value, the rest as text; again to reverse), and the Ppk
+// target box marks each panel Ppk's interval against the target.
+const char* kTableScript = R"json(
+(function () {
+  'use strict';
+  document.querySelectorAll('table.sortable').forEach(function (table) {
+    table.querySelectorAll('thead th').forEach(function (th, column) {
+      th.style.cursor = 'pointer';
+      th.addEventListener('click', function () {
+        var body = table.tBodies[0];
+        var up = th.getAttribute('data-order') !== 'up';
+        th.setAttribute('data-order', up ? 'up' : 'down');
+        var rows = Array.prototype.slice.call(body.rows);
+        function key(row) {
+          var text = row.cells[column] ? row.cells[column].textContent.trim() : '';
+          var number = parseFloat(text.replace('\u2212', '-'));
+          return isNaN(number) ? text : number;
+        }
+        rows.sort(function (a, b) {
+          var x = key(a), y = key(b);
+          var order = typeof x === 'number' && typeof y === 'number' ? x - y : String(x).localeCompare(String(y));
+          return up ? order : -order;
+        });
+        rows.forEach(function (row) { body.appendChild(row); });
+      });
+    });
+  });
+  var box = document.getElementById('ppk-target');
+  function mark() {
+    var target = box ? parseFloat(box.value) : 1.33;
+    document.querySelectorAll('.ppk-verdict').forEach(function (cell) {
+      var lo = parseFloat(cell.getAttribute('data-lo')), hi = parseFloat(cell.getAttribute('data-hi'));
+      var text = isNaN(lo) || isNaN(hi) ? 'no interval' : lo >= target ? 'meets ' + target
+               : hi < target ? 'below ' + target : 'not resolved against ' + target;
+      cell.textContent = text;
+      cell.style.color = text.indexOf('below') === 0 ? '#b00020' : text.indexOf('meets') === 0 ? '#2c7a2c' : '';
+    });
+  }
+  if (box) box.addEventListener('input', mark);
+  mark();
+})();
+)json";
+
 std::string ScriptText(const EmbeddedFile& file) {
   std::string text = file.text();
   // The source-map comment would only make a browser's developer tools look
@@ -364,6 +408,7 @@ std::string BuildReportHtml(const ReportFiles& files, const std::string& folder)
             " (third_party/vega, BSD-3-Clause) */\n" + ScriptText(kEmbeddedFiles[i]) +
             "\n</script>\n";
   }
+  html += "<script>" + std::string(kTableScript) + "</script>\n";
   html += "<script>" + std::string(kRunner) + "</script>\n</body>\n</html>\n";
   return html;
 }

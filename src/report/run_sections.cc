@@ -316,6 +316,8 @@ ReportSection RunSection(const ReportContext& context, const std::string& title)
     context.headlines.push_back(h);
   }
 
+  AddCapability(context, section);
+
   // Histograms, one per metric in the order of summary.csv.
   if (context.Table("histograms.csv")) {
     const CsvTable& histograms = *context.Table("histograms.csv");

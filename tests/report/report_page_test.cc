@@ -643,5 +643,42 @@ TEST(ReportPageTest, EveryPageShowsItsInputsAndTheLoopTolerances) {
   }
 }
 
+// The baseline page shows the capability (computed, once never shown):
+// the lowest panel Ppk against the target, the bad holes per panel and the
+// worst holes by id, worst first.
+TEST(ReportPageTest, CapabilityAndTheWorstHolesAreOnThePage) {
+  ReportFiles files;
+  files["manifest.json"] = R"({"study_name": "c", "study_type": "monte_carlo",
+      "resolved_study": {"spec": {"position_mm": 0.2}}})";
+  files["summary.csv"] =
+      "metric,stage,unit,n,p95,spec_limit,conformance_pct,conformance_pct_u,conformance_pct_ci_lo,"
+      "conformance_pct_ci_hi\n"
+      "holes,compensated,,200,,,97.5,0.5,96.5,98.5\n";
+  files["capability.csv"] =
+      "scope,hole_id,axis,n,mean_mm,std_mm,lsl_mm,usl_mm,ppk,ppk_u,ppk_ci_lo,ppk_ci_hi,"
+      "ppm_out_of_spec,ppm_out_of_spec_ci_lo,ppm_out_of_spec_ci_hi\n"
+      "panel,,tag_x,200,0,0.06,-0.2,0.2,1.1,0.03,1.04,1.16,900,300,2000\n"
+      "panel,,tag_y,200,0,0.07,-0.2,0.2,0.958,0.035,0.873,1.044,6182,3203,10763\n"
+      "hole,A-1,tag_x,100,0,0.06,-0.2,0.2,1.2,0.1,1.0,1.4,0,0,30000\n"
+      "hole,B-2,tag_x,100,0,0.08,-0.2,0.2,0.75,0.11,0.5,0.9,10000,2000,50000\n";
+  files["holes.csv"] =
+      "hole_id,x_mm,y_mm,z_mm,position_inplane_p95_mm,position_inplane_p95_mm_u,conformance_pct,"
+      "conformance_pct_u\n"
+      "A-1,0,0,0,0.15,0.01,100,0.5\n"
+      "B-2,100,0,0,0.21,0.02,95,2.1\n";
+  const std::string html = BuildReportHtml(files, "f");
+  for (const char* text :
+       {"Capability: lowest panel Ppk <b><span class=\"value\">0.958</span> ± 0.035 [0.873, "
+        "1.044]</b> along tag_y against a target of 1.33; 6182 [3203, 10763] ppm beyond a limit",
+        // 2 holes a panel x (100 - 97.5) % = 0.05 [0.03, 0.07].
+        "<b><span class=\"value\">0.05</span> ± 0.01 [0.03, 0.07]</b> holes beyond a limit "
+        "expected per 2-hole panel",
+        "id=\"ppk-target\"", "data-lo=\"0.873\" data-hi=\"1.044\"",
+        "<tr><td>1</td><td><b>B-2</b></td><td>100, 0</td><td>95.0 ± 2.1 %</td><td>0.210 ± 0.020"
+        "</td><td>0.75 ± 0.11</td><td>tag_x</td></tr><tr><td>2</td><td><b>A-1</b></td>"}) {
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  }
+}
+
 }  // namespace
 }  // namespace posebudget
