@@ -45,7 +45,11 @@ try {
 // build runs this test too.
 const samples = process.env.POSEBUDGET_BROWSER_SAMPLES || '100';
 const studies = only.length ? only
-  : ['baseline', 'budget', 'layouts', 'sweep', 'sweep_two_parameters'];
+  : ['baseline', 'budget', 'layouts', 'sweep', 'scenarios', 'layout_optimisation', 'allocation',
+     'sweep_two_parameters'];
+// Folders whose page is built by `posebudget report DIR` after a run with
+// --no-html, not by the run: the command's page is checked as the run's.
+const viaReport = new Set(['scenarios']);
 // Studies that are test fixtures rather than examples in studies/.
 const fixtures = { sweep_two_parameters: 'tests/report/sweep_two_parameters.yaml' };
 // Hand-edited copies of a study's folder, rebuilt with `posebudget report`:
@@ -113,6 +117,16 @@ function expectedCharts(study, dir) {
     case 'layouts':
       return 1 + distinct(readCsv(dir, 'layouts.csv'), 'layout').length +
              (has('leave_one_out.csv') ? 1 : 0) + run();
+    case 'scenarios':
+      return 1 + (has('scenario_holes.csv') ? 1 : 0) + run();
+    case 'layout_optimisation': {
+      const search = has('layout_search.csv') ? readCsv(dir, 'layout_search.csv') : [];
+      return (has('layout_optimisation_holes.csv') ? 1 : 0) + 1 +
+             (distinct(search, 'k').length > 1 ? 1 : 0) + (search.length ? 1 : 0) +
+             (has('best_layout_holes.csv') ? 1 : 0) + run();
+    }
+    case 'allocation':
+      return 1 + (has('cost_allocation_search.csv') ? 2 : 0) + run();
     case 'sweep': {
       const header = Object.keys(readCsv(dir, 'sweep.csv')[0]);
       const units = ['mm', 'deg'].filter((u) => header.some((h) => h.endsWith('_p95_' + u)));
@@ -164,7 +178,7 @@ const userDataDir = path.join(temp, 'chromium-profile');
 const context = await chromium.launchPersistentContext(userDataDir, {
   executablePath: chromiumPath,
   headless: true,
-  viewport: { width: 1200, height: 900 },
+  viewport: { width: 1280, height: 900 },
   // No network here: without these Chromium keeps trying to reach its services.
   // Chromium 15x also loads its address bar's suggestion popups (two WebUI
   // pages, chrome://omnibox-popup.top-chrome/, once per browser) in a renderer
@@ -209,8 +223,12 @@ try {
   for (const study of studies) {
     const dir = path.join(temp, study);
     const studyFile = path.join(sourceDir, fixtures[study] || path.join('studies', study + '.yaml'));
-    execFileSync(binary, ['run', studyFile, '--samples', samples, '--quiet', '--out', dir],
+    execFileSync(binary, ['run', studyFile, '--samples', samples, '--quiet', '--out', dir,
+                          ...(viaReport.has(study) ? ['--no-html'] : [])],
                  { stdio: ['ignore', 'ignore', 'inherit'] });
+    if (viaReport.has(study)) {
+      execFileSync(binary, ['report', dir], { stdio: ['ignore', 'ignore', 'inherit'] });
+    }
     const problems = [];
     const pageUrl = pathToFileURL(path.join(dir, 'report.html')).href;
     // The first load is checked; every load counts for errors and the time.
@@ -228,8 +246,12 @@ try {
         source: h.dataset.source, match: JSON.parse(h.dataset.match), column: h.dataset.column,
         value: h.dataset.value, decimals: Number(h.dataset.decimals),
         shown: h.querySelector('.value') ? h.querySelector('.value').textContent : null }));
-      return { charts, headlines,
-               exportMenus: document.querySelectorAll('.vega-embed details').length };
+      const texts = [...document.querySelectorAll('li.headline')].map((h) => h.textContent);
+      return { charts, headlines, texts,
+               exportMenus: document.querySelectorAll('.vega-embed details').length,
+               width: document.documentElement.scrollWidth, viewport: window.innerWidth,
+               fallback: document.body.textContent.includes('no charts for study type'),
+               inputs: !!document.querySelector('details.table-block summary') };
     });
     const expected = expectedCharts(study, dir);
     if (result.charts.length !== expected) {
@@ -244,6 +266,19 @@ try {
       problems.push(`${result.exportMenus} export menus for ${result.charts.length} charts`);
     }
     if (result.headlines.length === 0) problems.push('no headline');
+    // The type's answer comes first, with its unit and its uncertainty
+    // (a budget's ST is a share: its unit is none).
+    const first = result.texts[0] || '';
+    if (!/±|\[/.test(first)) problems.push(`first headline without a u: ${first}`);
+    const manifest = JSON.parse(fs.readFileSync(path.join(dir, 'manifest.json'), 'utf8'));
+    if (manifest.study_type !== 'budget' && !/ (mm|deg|%|um)\b|%/.test(first)) {
+      problems.push(`first headline without a unit: ${first}`);
+    }
+    if (result.width > result.viewport) {
+      problems.push(`page ${result.width} px wide in a ${result.viewport} px viewport`);
+    }
+    if (result.fallback) problems.push('the all-CSV fallback on a known study type');
+    if (!result.inputs) problems.push('no inputs table');
     for (const h of result.headlines) {
       const cell = lookup(dir, h.source, h.match, h.column);
       if (cell !== h.value) {
@@ -270,7 +305,7 @@ try {
       const top = await page.evaluate(() =>
         document.querySelector('.headlines').getBoundingClientRect().top + window.scrollY - 50);
       await page.screenshot({ path: path.join(process.env.POSEBUDGET_DOCS_DIR, `report_${study}.png`),
-                              fullPage: true, clip: { x: 0, y: top, width: 1200, height: 1500 } });
+                              fullPage: true, clip: { x: 0, y: top, width: 1280, height: 1500 } });
     }
     await page.close();
     // Printing draws every chart not drawn yet before the print's layout,
