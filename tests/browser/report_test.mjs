@@ -113,7 +113,18 @@ function expectedCharts(study, dir) {
   const manifest = JSON.parse(fs.readFileSync(path.join(dir, 'manifest.json'), 'utf8'));
   switch (manifest.study_type) {
     case 'monte_carlo': return run();
-    case 'budget': return 2 * distinct(readCsv(dir, 'budget.csv'), 'metric').length + run();
+    case 'budget': {
+      // A contributor chart per metric; a per-hole map only where a hole's
+      // ST of the top source differs from the panel's beyond its interval.
+      const rows = readCsv(dir, 'budget.csv');
+      const maps = distinct(rows, 'metric').filter((metric) => {
+        const panel = rows.filter((r) => r.metric === metric && r.scope === 'panel');
+        const top = panel.reduce((a, b) => (Number(b.st) > Number(a.st) ? b : a));
+        return rows.some((r) => r.metric === metric && r.source === top.source && r.scope !== 'panel' &&
+                         (Number(r.st_ci_lo) > Number(top.st) || Number(r.st_ci_hi) < Number(top.st)));
+      });
+      return distinct(rows, 'metric').length + maps.length + run();
+    }
     case 'layouts':
       return 1 + distinct(readCsv(dir, 'layouts.csv'), 'layout').length +
              (has('leave_one_out.csv') ? 1 : 0) + run();

@@ -392,8 +392,42 @@ TEST_F(ReportCommandTest, EveryChartTemplateReadsItsData) {
   std::set<std::string> metrics;
   for (std::size_t r = 0; r < table.row_count(); ++r) metrics.insert(table.Cell(r, 1));
   for (std::size_t k = 0; k < metrics.size(); ++k) budget.push_back("Contributors to");
-  for (std::size_t k = 0; k < metrics.size(); ++k) budget.push_back("Per-hole ST");
+  // A per-hole map only where a hole's ST of the metric's top source lies
+  // outside the panel's beyond its interval.
+  for (const std::string& metric : metrics) {
+    std::optional<std::size_t> top;
+    const std::size_t st = table.RequireColumn("st");
+    for (std::size_t r = 0; r < table.row_count(); ++r) {
+      if (table.Cell(r, 1) == metric && table.Cell(r, 3) == "panel" &&
+          (!top || table.Number(r, st) > table.Number(*top, st))) {
+        top = r;
+      }
+    }
+    bool differs = false;
+    for (std::size_t r = 0; r < table.row_count(); ++r) {
+      if (table.Cell(r, 1) != metric || table.Cell(r, 0) != table.Cell(*top, 0) ||
+          table.Cell(r, 3) == "panel") {
+        continue;
+      }
+      differs = differs || table.Number(r, table.RequireColumn("st_ci_lo")) > table.Number(*top, st) ||
+                table.Number(r, table.RequireColumn("st_ci_hi")) < table.Number(*top, st);
+    }
+    if (differs) budget.push_back("Per-hole ST");
+  }
   ExpectChartsReadTheirData(directory_ / "budget", with_run(budget));
+  // What removing each source buys, in the metric's unit and in yield
+  // (budget.csv had the p95 without it only, and the page ST only).
+  const std::size_t panel_row = *table.FindRow({{"scope", "panel"}});
+  for (const char* column : {"p95_without", "holes_conformance_without_pct"}) {
+    EXPECT_TRUE(table.OptionalNumber(panel_row, table.RequireColumn(column))) << column;
+  }
+  // 12 samples give no u (fewer than kMinSamplesForUncertainty): the columns are there, empty.
+  for (const char* column : {"p95_without_u", "p95_without_ci_lo", "holes_conformance_without_pct_u"}) {
+    EXPECT_TRUE(table.HasColumn(column)) << column;
+  }
+  const std::string budget_html = ReadWholeFile(directory_ / "budget" / "report.html");
+  EXPECT_NE(budget_html.find(": what each source costs (mm)"), std::string::npos);
+  EXPECT_NE(budget_html.find("; without it the panel p95 is "), std::string::npos);
   // The layouts study without its leave-one-out and move runs (6 of 86).
   WriteWholeFile(directory_ / "layouts.yaml", testing::ShippedStudyText("layouts"));
   const auto layouts = RunPosebudget("run " + (directory_ / "layouts.yaml").string() +

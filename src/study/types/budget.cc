@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "io/number_format.h"
+#include "simulation/figure_uncertainty.h"
 #include "study/reports/reports.h"
 
 namespace posebudget {
@@ -108,6 +109,7 @@ double PanelVariance(const RunStatistics& s, Metric metric) {
 }
 
 struct BudgetRow {
+  int index = 0;  // the group's index
   std::string group;
   Metric metric;
   std::string scope;
@@ -123,9 +125,17 @@ std::optional<double> Quantile(const MetricStatistics& s, double p) {
 
 void WriteBudgetCsv(const Study& study, const BudgetAnalysis& a, std::ostream& out) {
   CsvWriter csv(out);
-  csv.Header({"source", "metric", "unit", "scope", "var_share_pct", "s1", "s1_ci_lo", "s1_ci_hi",
-              "st", "st_ci_lo", "st_ci_hi", "p95_alone", "p95_without", "p99_alone",
-              "p99_without"});
+  // Panel rows carry the without-run's p95 and holes conformance with their
+  // u (batch means, as summary.csv): what removing the source buys, in the
+  // metric's unit and in yield.
+  std::vector<std::string> header = {"source", "metric", "unit", "scope", "var_share_pct", "s1",
+                                     "s1_ci_lo", "s1_ci_hi", "st", "st_ci_lo", "st_ci_hi",
+                                     "p95_alone"};
+  AddEstimateColumns(&header, "p95_without");
+  header.insert(header.end(), {"p99_alone", "p99_without"});
+  AddEstimateColumns(&header, "holes_conformance_without_pct");
+  header.push_back("u_flags");
+  csv.Header(header);
   const BudgetSettings& budget = study.budget;
   const int groups = static_cast<int>(budget.group_names.size());
   const int holes = static_cast<int>(study.cell.workpiece.drill_holes.size());
@@ -149,6 +159,7 @@ void WriteBudgetCsv(const Study& study, const BudgetAnalysis& a, std::ostream& o
       }
       for (int g = 0; g < groups; ++g) {
         BudgetRow row;
+        row.index = g;
         row.group = budget.group_names[static_cast<std::size_t>(g)];
         row.metric = metric;
         row.scope = scope < 0 ? "panel" : study.cell.workpiece.drill_holes[scope].id;
@@ -181,10 +192,28 @@ void WriteBudgetCsv(const Study& study, const BudgetAnalysis& a, std::ostream& o
             csv.Empty().Empty();
           }
         }
-        for (const auto* value :
-             {&row.p95_alone, &row.p95_without, &row.p99_alone, &row.p99_without}) {
-          optional_number(*value, reference.histogram().ResolutionAt(value->value_or(0.0)) / 100.0);
+        auto cell = [&](const std::optional<double>& value) {
+          optional_number(value, reference.histogram().ResolutionAt(value.value_or(0.0)) / 100.0);
+        };
+        std::vector<std::string> flags;
+        cell(row.p95_alone);
+        const RunStatistics& without = a.without[static_cast<std::size_t>(row.index)];
+        if (scope < 0 && row.p95_without) {
+          WritePanelQuantile(csv, without, metric, kP95Index, study.uncertainty, "p95_without",
+                             &flags);
+        } else {
+          cell(row.p95_without);
+          csv.Empty().Empty().Empty();
         }
+        cell(row.p99_alone);
+        cell(row.p99_without);
+        if (scope < 0) {
+          WriteEstimate(csv, HolesConformancePct(without, study.uncertainty.confidence), 0.0,
+                        study.uncertainty, "holes_conformance_without_pct", &flags);
+        } else {
+          csv.Empty().Empty().Empty().Empty();
+        }
+        WriteFlags(csv, flags);
         csv.EndRow();
       }
     }
