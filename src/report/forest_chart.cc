@@ -64,7 +64,9 @@ JsonValue ForestPanel(const ForestRows& rows, const std::string& x_title,
   const RobustRange range = RobustIntervalRange(labels, los, his);
   const double pad = 0.05 * std::max(range.hi - range.lo, 1e-12);
   for (const std::string& cut : range.cut) {
-    *cut_note += (cut_note->empty() ? "" : ", ") + HtmlEscape(cut);
+    const std::string name = HtmlEscape(cut);
+    if ((", " + *cut_note + ", ").find(", " + name + ", ") != std::string::npos) continue;
+    *cut_note += (cut_note->empty() ? "" : ", ") + name;
   }
   const std::string field_lo = table.FieldName(lo), field_hi = table.FieldName(hi);
   const char* below = rows.lower_is_better ? "'better'" : "'worse'";

@@ -8,31 +8,6 @@
 namespace posebudget {
 namespace {
 
-const char* kDifferenceTemplate = R"json({
-  "data": {"name": "layouts.csv"},
-  "facet": {"row": {"field": "metric", "type": "nominal", "title": null, "sort": null,
-                     "header": {"labelAngle": 0, "labelAlign": "left", "labelFontWeight": "bold"}}},
-  "spec": {
-    "width": 480, "height": {"step": 26},
-    "encoding": {"y": {"field": "layout", "type": "nominal", "sort": null, "title": null}},
-    "layer": [
-      {"mark": {"type": "rule", "color": "#c6dbef", "strokeWidth": 8},
-       "encoding": {"x": {"field": "p95_diff_unpaired_ci_lo", "type": "quantitative",
-                          "title": "panel p95 minus the baseline layout's (metric unit)"},
-                    "x2": {"field": "p95_diff_unpaired_ci_hi"}}},
-      {"mark": {"type": "rule", "color": "#08519c", "strokeWidth": 2.5},
-       "encoding": {"x": {"field": "p95_diff_ci_lo", "type": "quantitative"}, "x2": {"field": "p95_diff_ci_hi"}}},
-      {"mark": {"type": "point", "filled": true, "size": 70, "color": "#08519c"},
-       "encoding": {"x": {"field": "p95_diff", "type": "quantitative"},
-                    "tooltip": [{"field": "layout"}, {"field": "metric"}, {"field": "p95", "format": ".4f"},
-                                {"field": "p95_diff", "format": ".4f"}, {"field": "p95_diff_ci_lo", "format": ".4f"},
-                                {"field": "p95_diff_ci_hi", "format": ".4f"}]}},
-      {"mark": {"type": "rule", "color": "#000", "strokeDash": [3, 3]}, "encoding": {"x": {"datum": 0}}}
-    ]
-  },
-  "resolve": {"scale": {"x": "independent"}}
-})json";
-
 const char* kLeaveOneOutTemplate = R"json({
   "data": {"name": "leave_one_out.csv"},
   "transform": [{"calculate": "datum.layout + ' without ' + datum.removed_hole", "as": "case"}],
@@ -44,7 +19,7 @@ const char* kLeaveOneOutTemplate = R"json({
     "layer": [
       {"mark": {"type": "bar", "color": "#f58518", "tooltip": true},
        "encoding": {"x": {"field": "p95_change", "type": "quantitative",
-                          "title": "change of the panel p95 when the hole is lost (metric unit)"}}},
+                          "title": "change of the panel p95 when the hole is lost (mm or deg, the metric's unit)"}}},
       {"mark": {"type": "rule", "color": "#7f2704", "strokeWidth": 1.5},
        "encoding": {"x": {"field": "p95_change_ci_lo", "type": "quantitative"}, "x2": {"field": "p95_change_ci_hi"}}},
       {"transform": [{"filter": "datum.usable !== true && datum.usable !== 'true'"}],
@@ -85,7 +60,8 @@ std::vector<ReportSection> LayoutSections(const ReportContext& context) {
                      ":1: no rows, only the header: a layouts report lists at least its "
                      "baseline layout (cut short or edited by hand?)");
   }
-  // Headline: the best layout for each metric (lowest paired p95 difference).
+  // Headline per metric: the layout with the lowest paired p95 difference,
+  // called best only when its interval lies wholly below zero.
   for (const std::string& metric : metrics) {
     std::optional<std::size_t> best;
     for (std::size_t r = 0; r < layouts.row_count(); ++r) {
@@ -96,13 +72,16 @@ std::vector<ReportSection> LayoutSections(const ReportContext& context) {
       if (!best || *diff < *layouts.OptionalNumber(*best, diff_c)) best = r;
     }
     if (!best) continue;
-    const std::string unit = " " + layouts.Cell(*best, unit_c);
+    const std::string unit = layouts.Cell(*best, unit_c);
+    const bool resolved = IntervalSign(layouts, *best, "p95_diff") < 0;
     Headline h;
-    h.text_html = HtmlEscape(metric) + ": best layout <b>" +
+    h.text_html = HtmlEscape(metric) + ": " +
+                  (resolved ? "best layout <b>" : "no difference resolved; lowest p95 <b>") +
                   HtmlEscape(layouts.Cell(*best, layout_c)) + "</b>, panel p95 " +
-                  HtmlEscape(Fixed(layouts.Number(*best, layouts.RequireColumn("p95")), 4) + unit) +
-                  ", " + WithUncertainty(layouts, *best, "p95_diff", 4, unit) + " against " +
-                  HtmlEscape(names.front());
+                  ValueWithU(layouts, *best, "p95", 4, unit) + ", difference " +
+                  WithUncertainty(layouts, *best, "p95_diff", 4, " " + unit) +
+                  " against " + HtmlEscape(names.front()) +
+                  (resolved ? "" : " (the interval holds zero)");
     h.source = "layouts.csv";
     h.match = {{"layout", layouts.Cell(*best, layout_c)}, {"metric", metric}};
     h.column = "p95_diff";
@@ -114,16 +93,29 @@ std::vector<ReportSection> LayoutSections(const ReportContext& context) {
   ReportSection section;
   section.title = "Reference-hole layouts";
   section.intro_html =
-      "<p>Every layout ran on the same samples, so differences are paired: the dark line is the "
-      "paired bootstrap CI, the wide light band the CI as if the runs were independent. Left of "
-      "the dotted zero line is better than the baseline layout (" +
-      HtmlEscape(names.front()) + ").</p>";
+      "<p>Every layout ran on the same samples, so differences are paired (bootstrap over whole "
+      "samples). Left of the dotted zero line is better than the baseline layout (" +
+      HtmlEscape(names.front()) + "); a layout is called best only when its interval excludes zero.</p>";
+  std::string cut;
+  JsonValue panels = JsonValue::MakeArray();
+  for (const std::string& metric : metrics) {
+    const std::size_t row = *layouts.FindRow({{"metric", metric}});
+    const std::string unit = layouts.Cell(row, unit_c);
+    ForestRows rows{&layouts, "layouts.csv", "layout", names.front(), "p95_diff", {{"metric", metric}}, true};
+    panels.Push(ForestPanel(rows, "panel p95 minus " + names.front() + "'s (" + unit + ")",
+                            metric + ": panel p95", &cut));
+  }
   ChartBlock diff;
   diff.title = "Panel p95 against the baseline layout";
   diff.how_to_read_html =
       "One row per layout and metric: the point is the paired difference of the panel p95, the "
-      "lines its confidence intervals (paired: dark; unpaired: light).";
-  diff.spec = SpecFromTemplate(kDifferenceTemplate);
+      "line its paired 95 % interval. Green: better, red: worse, grey: the interval holds zero "
+      "(no difference resolved).";
+  if (!cut.empty()) diff.how_to_read_html += " Off the axis (cut so that it shows the rest): " + cut + ".";
+  JsonValue spec = JsonValue::MakeObject();
+  spec.Set("vconcat", std::move(panels));
+  spec.Set("spacing", 18);
+  diff.spec = std::move(spec);
   diff.datasets = {"layouts.csv"};
   section.charts.push_back(std::move(diff));
 

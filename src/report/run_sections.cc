@@ -101,19 +101,22 @@ ChartBlock HistogramChart(const ReportContext& context, const std::string& metri
 }
 
 const char* kPanelMapTemplate = R"json({
-  "params": [{"name": "colour_by", "value": "@DEFAULT@",
-              "bind": {"input": "select", "options": "@OPTIONS@", "name": "Colour by: "}}],
   "width": "@WIDTH@", "height": "@HEIGHT@",
   "layer": [
     {"data": {"name": "@DATASET@"},
-     "transform": ["@...FILTER@", {"calculate": "datum[colour_by]", "as": "value"}],
+     "transform": "@FILTER@",
      "mark": {"type": "circle", "size": 150, "stroke": "#333", "strokeWidth": 0.6, "opacity": 1},
      "encoding": {
        "x": {"field": "x_mm", "type": "quantitative", "title": "x in O (mm)", "scale": {"domain": "@XDOMAIN@", "nice": false}},
        "y": {"field": "y_mm", "type": "quantitative", "title": "y in O (mm)", "scale": {"domain": "@YDOMAIN@", "nice": false}},
-       "color": {"field": "value", "type": "quantitative", "title": "selected",
-                 "scale": {"scheme": "turbo", "reverse": {"expr": "indexof(colour_by, 'conformance') >= 0"}}},
+       "color": {"field": "@VALUE@", "type": "quantitative", "title": "@LEGEND@",
+                 "legend": {"titleLimit": 360, "orient": "bottom", "gradientLength": 280},
+                 "scale": {"scheme": "yelloworangered", "domain": "@CDOMAIN@", "clamp": true}},
        "tooltip": "@TOOLTIP@"}},
+    {"data": {"name": "@DATASET@"},
+     "transform": ["@...FILTER@", {"filter": "@BEYOND@"}],
+     "mark": {"type": "point", "size": 240, "stroke": "#d62728", "strokeWidth": 2.2, "filled": false},
+     "encoding": {"x": {"field": "x_mm", "type": "quantitative"}, "y": {"field": "y_mm", "type": "quantitative"}}},
     {"data": {"values": "@REFS@"},
      "mark": {"type": "point", "shape": "triangle-up", "size": 260, "filled": true, "color": "#000"},
      "encoding": {"x": {"field": "x_mm", "type": "quantitative"}, "y": {"field": "y_mm", "type": "quantitative"},
@@ -124,6 +127,41 @@ const char* kPanelMapTemplate = R"json({
                   "text": {"field": "id"}}}
   ]
 })json";
+
+// The spec limit of a per-hole p95 column (position_inplane_p95_mm ->
+// spec.position_mm), from the manifest; none for a metric without one.
+std::optional<double> ColumnLimit(const ReportContext& context, const std::string& column) {
+  const char* key = column.rfind("position_inplane", 0) == 0 || column.rfind("position_3d", 0) == 0
+                        ? "position_mm"
+                    : column.rfind("position_normal", 0) == 0 ? "position_normal_mm"
+                    : column.rfind("normality_angle", 0) == 0 ? "normality_deg"
+                    : column.rfind("rotation_angle", 0) == 0  ? "rotation_deg"
+                                                              : nullptr;
+  const JsonValue* spec = context.manifest().FindPath("resolved_study.spec");
+  const JsonValue* v = key && spec ? spec->Find(key) : nullptr;
+  if (!v || !v->is_number()) return std::nullopt;
+  return v->number();
+}
+
+// The tooltip of a panel map: the hole id and its p95s, conformance and RMS
+// frame errors, with their names.
+JsonValue PanelTooltip(const CsvTable& holes) {
+  JsonValue tooltip = JsonValue::MakeArray();
+  tooltip.Push(SpecFromTemplate(R"json({"field": "hole_id", "title": "hole"})json"));
+  for (const std::string& c : holes.header()) {
+    const bool shown = c.find("_p95_") != std::string::npos && c.find("_p95_mm_") == std::string::npos &&
+                       c.find("_p95_deg_") == std::string::npos;
+    if (!(shown || c == "conformance_pct" || c.find("_rms_") != std::string::npos)) continue;
+    if (!holes.IsNumericColumn(*holes.Column(c))) continue;
+    JsonValue t = JsonValue::MakeObject();
+    t.Set("field", holes.FieldName(c));
+    t.Set("title", AxisTitle(c == "conformance_pct" ? "% of samples within every limit" : c));
+    t.Set("type", "quantitative");
+    t.Set("format", ".4~f");
+    tooltip.Push(std::move(t));
+  }
+  return tooltip;
+}
 
 }  // namespace
 
@@ -158,54 +196,52 @@ ChartBlock PanelMapChart(const ReportContext& context, const std::string& datase
   const double y0 = extent.y_min - margin, y1 = extent.y_max + margin;
   const auto [width, height] = EqualAspectSize(x1 - x0, y1 - y0, 520, 620);
 
-  // The colour choices: per-hole p95 of each metric, conformance.
-  JsonValue options = JsonValue::MakeArray();
-  std::string default_option;
-  for (const std::string& column : holes.header()) {
-    const bool p95 = column.find("_p95_") != std::string::npos;
-    const bool conformance = column == "conformance_pct";
-    const bool rms = column.find("_rms_") != std::string::npos;
-    if (!(p95 || conformance || rms) || !holes.IsNumericColumn(*holes.Column(column))) continue;
-    options.Push(holes.FieldName(column));
-    if (default_option.empty() || column == "position_inplane_p95_mm") {
-      default_option = holes.FieldName(column);
-    }
+  // One colour: the per-hole p95 of the first metric (in-plane position
+  // where there is one), on a scale from 0 to its spec limit shared by
+  // every map of this dataset (all layouts), a red ring beyond the limit.
+  std::string column;
+  for (const std::string& c : holes.header()) {
+    if (c.find("_p95_") == std::string::npos || !holes.IsNumericColumn(*holes.Column(c))) continue;
+    if (column.empty() || c == "position_inplane_p95_mm") column = c;
   }
-  if (default_option.empty()) default_option = "x_mm";
-  if (options.items().empty()) options.Push(default_option);
-  JsonValue tooltip = JsonValue::MakeArray();
-  tooltip.Push(SpecFromTemplate(R"json({"field": "hole_id", "title": "hole"})json"));
-  tooltip.Push(
-      SpecFromTemplate(R"json({"field": "value", "title": "selected", "format": ".4~f"})json"));
-  for (const JsonValue& o : options.items()) {
-    JsonValue t = JsonValue::MakeObject();
-    t.Set("field", o);
-    t.Set("type", "quantitative");
-    t.Set("format", ".4~f");
-    tooltip.Push(std::move(t));
+  if (column.empty()) column = "x_mm";
+  double top = 0, bottom = 0;
+  for (std::size_t r = 0; r < holes.row_count(); ++r) {
+    const auto v = holes.OptionalNumber(r, holes.RequireColumn(column));
+    if (!v) continue;
+    bottom = top == 0 && bottom == 0 ? *v : std::min(bottom, *v);
+    top = std::max(top, *v);
   }
+  const std::optional<double> limit = ColumnLimit(context, column);
+  const std::size_t p95 = column.find("_p95_");
+  const std::string unit = p95 == std::string::npos ? "mm" : column.substr(p95 + 5);
+  const std::string metric = p95 == std::string::npos ? column : column.substr(0, p95);
+  const std::string legend = metric + " p95 at the hole (" + unit + ")" +
+                             (limit ? ", spec limit " + FormatNumber(*limit) + " " + unit : "");
+  const JsonValue tooltip = PanelTooltip(holes);
   ChartBlock chart;
   chart.title = title;
   chart.how_to_read_html =
       "Each circle is a drill hole at its design position in the workpiece frame O (x, y in mm), "
-      "coloured by the value chosen below the chart (per-hole p95 of a metric, or conformance; "
-      "the colour scale is reversed for conformance so that red is always bad). Black triangles "
-      "are the reference holes. Hover for the values.";
+      "coloured by its p95 of " + HtmlEscape(metric) + " on one scale for every map of the page" +
+      (limit ? ", from the best hole's value to the spec limit " + HtmlEscape(FormatNumber(*limit) + " " + unit) +
+                   "; a red ring marks a hole whose p95 lies beyond the limit"
+             : "") +
+      ". Black triangles are the reference holes. Hover for the hole's values.";
   JsonValue filter = JsonValue::MakeArray();
   if (!layout.empty()) {
     filter.Push(SpecFromTemplate(R"json({"filter": {"field": "layout", "equal": "@LAYOUT@"}})json",
                                  {{"LAYOUT", layout}}));
   }
-  chart.spec = SpecFromTemplate(kPanelMapTemplate, {{"DEFAULT", default_option},
-                                                    {"OPTIONS", options},
-                                                    {"WIDTH", width},
-                                                    {"HEIGHT", height},
-                                                    {"DATASET", dataset},
-                                                    {"FILTER", filter},
-                                                    {"XDOMAIN", JsonArray({x0, x1})},
-                                                    {"YDOMAIN", JsonArray({y0, y1})},
-                                                    {"TOOLTIP", tooltip},
-                                                    {"REFS", reference_holes}});
+  const std::string field = VegaString(holes.FieldName(column));
+  chart.spec = SpecFromTemplate(
+      kPanelMapTemplate,
+      {{"WIDTH", width}, {"HEIGHT", height}, {"DATASET", dataset}, {"FILTER", filter},
+       {"XDOMAIN", JsonArray({x0, x1})}, {"YDOMAIN", JsonArray({y0, y1})},
+       {"VALUE", holes.FieldName(column)}, {"LEGEND", AxisTitle(legend)},
+       {"CDOMAIN", JsonArray({std::min(bottom, limit.value_or(top)), limit.value_or(std::max(top, 1e-9))})},
+       {"BEYOND", limit ? "datum[" + field + "] > " + FormatNumber(limit.value_or(0)) : std::string("false")},
+       {"TOOLTIP", tooltip}, {"REFS", reference_holes}});
   chart.datasets = {dataset};
   return chart;
 }
