@@ -4,6 +4,7 @@
 // baseline run.
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "io/input_limits.h"
 #include "io/number_format.h"
@@ -288,20 +289,39 @@ const char* kCalibrationTemplate = R"json({
   "resolve": {"scale": {"x": "independent"}}
 })json";
 
+const char* kConvergenceTemplate = R"json({
+  "data": {"name": "convergence.csv"},
+  "transform": [
+    {"calculate": "datum.figure + (datum.item ? ' (' + datum.item + ')' : '') + ', ' + datum.unit", "as": "label"},
+    {"calculate": "isValid(datum.ci_half_width) ? datum.estimate - datum.ci_half_width : null", "as": "lo"},
+    {"calculate": "isValid(datum.ci_half_width) ? datum.estimate + datum.ci_half_width : null", "as": "hi"}
+  ],
+  "facet": {"row": {"field": "label", "type": "nominal", "title": null,
+                     "header": {"labelAngle": 0, "labelAlign": "left", "labelFontWeight": "bold", "labelLimit": 260}}},
+  "spec": {
+    "width": 460, "height": 90,
+    "layer": [
+      {"mark": {"type": "area", "color": "#4c78a8", "opacity": 0.2},
+       "encoding": {"x": {"field": "samples", "type": "quantitative", "title": "samples"},
+                    "y": {"field": "lo", "type": "quantitative", "title": "estimate", "scale": {"zero": false}},
+                    "y2": {"field": "hi"}}},
+      {"mark": {"type": "line", "color": "#4c78a8", "point": {"size": 20}, "tooltip": true},
+       "encoding": {"x": {"field": "samples", "type": "quantitative"},
+                    "y": {"field": "estimate", "type": "quantitative"}}}
+    ]
+  },
+  "resolve": {"scale": {"y": "independent"}}
+})json";
+
 }  // namespace
 
-ReportSection RunSection(const ReportContext& context, const std::string& title) {
-  ReportSection section;
-  section.title = title;
-  const CsvTable& summary = context.RequireTable("summary.csv");
+namespace {
+
+// Headlines: holes within every limit, then each limited metric.
+void AddRunHeadlines(const ReportContext& context, const CsvTable& summary) {
   const std::size_t metric_c = summary.RequireColumn("metric");
   const std::size_t stage_c = summary.RequireColumn("stage");
   const std::size_t unit_c = summary.RequireColumn("unit");
-  summary.CheckNumbers({"n", "mean", "std", "p50", "p95", "p99", "p9973", "max", "spec_limit",
-                        "conformance_pct", "conformance_pct_u", "conformance_pct_ci_lo",
-                        "conformance_pct_ci_hi", "p95_u", "p95_ci_lo", "p95_ci_hi"});
-
-  // Headlines: holes within every limit, then each limited metric.
   if (const auto row = summary.FindRow({{"metric", "holes"}, {"stage", "compensated"}});
       row && summary.HasColumn("conformance_pct") &&
       summary.OptionalNumber(*row, summary.RequireColumn("conformance_pct"))) {
@@ -352,34 +372,11 @@ ReportSection RunSection(const ReportContext& context, const std::string& title)
     context.headlines.push_back(h);
   }
 
-  AddCapability(context, section);
+}
 
-  // Histograms, one per metric in the order of summary.csv.
-  if (context.Table("histograms.csv")) {
-    const CsvTable& histograms = *context.Table("histograms.csv");
-    for (const char* c : {"metric", "stage", "bin_lo", "bin_hi", "count"})
-      histograms.RequireColumn(c);
-    histograms.CheckNumbers({"bin_lo", "bin_hi", "count", "overflow"});
-    std::vector<std::string> seen;
-    for (std::size_t r = 0; r < summary.row_count(); ++r) {
-      const std::string& metric = summary.Cell(r, metric_c);
-      if (std::find(seen.begin(), seen.end(), metric) != seen.end()) continue;
-      if (!histograms.FindRow({{"metric", metric}})) continue;
-      seen.push_back(metric);
-      section.charts.push_back(HistogramChart(context, metric, summary.Cell(r, unit_c)));
-    }
-  } else {
-    section.intro_html +=
-        "<p class=\"note\">This folder has no histograms.csv (written by posebudget since the "
-        "HTML report): the histograms are not shown.</p>";
-  }
-  if (context.Table("holes.csv")) {
-    section.charts.push_back(PanelMapChart(
-        context, "holes.csv", "",
-        ReferenceHoleValues(context, context.manifest().FindPath("resolved_study.workpiece.reference_holes"),
-                            ""),
-        "Panel map: every drill hole, coloured by its result"));
-  }
+// Loop outcomes, calibration frame errors and, when the run recorded more
+// than one round, the convergence of its headline figures.
+void AddOutcomeCharts(const ReportContext& context, ReportSection& section) {
   if (context.Table("iterations.csv")) {
     const CsvTable& iterations = *context.Table("iterations.csv");
     for (const char* c : {"outcome", "iterations", "hole_count", "pct"})
@@ -410,6 +407,68 @@ ReportSection RunSection(const ReportContext& context, const std::string& title)
     chart.datasets = {"calibration.csv"};
     section.charts.push_back(std::move(chart));
   }
+  if (const CsvTable* convergence = context.Table("convergence.csv")) {
+    for (const char* c : {"samples", "figure", "unit", "estimate", "ci_half_width", "item"})
+      convergence->RequireColumn(c);
+    convergence->CheckNumbers({"samples", "estimate", "u", "ci_half_width", "tolerance"});
+    std::set<std::string> rounds;
+    for (std::size_t r = 0; r < convergence->row_count(); ++r) rounds.insert(convergence->Cell(r, 0));
+    if (rounds.size() > 1) {
+      ChartBlock chart;
+      chart.title = "Convergence: the headline figures as the samples grow";
+      chart.how_to_read_html =
+          "Each figure's estimate at every block of samples (convergence.csv), with its 95 % "
+          "interval where the samples allow one: a figure has converged when the line is flat "
+          "and the band narrow against the decision it serves.";
+      chart.spec = SpecFromTemplate(kConvergenceTemplate);
+      chart.datasets = {"convergence.csv"};
+      section.charts.push_back(std::move(chart));
+    }
+  }
+}
+
+}  // namespace
+
+ReportSection RunSection(const ReportContext& context, const std::string& title) {
+  ReportSection section;
+  section.title = title;
+  const CsvTable& summary = context.RequireTable("summary.csv");
+  const std::size_t metric_c = summary.RequireColumn("metric");
+  const std::size_t unit_c = summary.RequireColumn("unit");
+  summary.CheckNumbers({"n", "mean", "std", "p50", "p95", "p99", "p9973", "max", "spec_limit",
+                        "conformance_pct", "conformance_pct_u", "conformance_pct_ci_lo",
+                        "conformance_pct_ci_hi", "p95_u", "p95_ci_lo", "p95_ci_hi"});
+
+  AddRunHeadlines(context, summary);
+  AddCapability(context, section);
+
+  // Histograms, one per metric in the order of summary.csv.
+  if (context.Table("histograms.csv")) {
+    const CsvTable& histograms = *context.Table("histograms.csv");
+    for (const char* c : {"metric", "stage", "bin_lo", "bin_hi", "count"})
+      histograms.RequireColumn(c);
+    histograms.CheckNumbers({"bin_lo", "bin_hi", "count", "overflow"});
+    std::vector<std::string> seen;
+    for (std::size_t r = 0; r < summary.row_count(); ++r) {
+      const std::string& metric = summary.Cell(r, metric_c);
+      if (std::find(seen.begin(), seen.end(), metric) != seen.end()) continue;
+      if (!histograms.FindRow({{"metric", metric}})) continue;
+      seen.push_back(metric);
+      section.charts.push_back(HistogramChart(context, metric, summary.Cell(r, unit_c)));
+    }
+  } else {
+    section.intro_html +=
+        "<p class=\"note\">This folder has no histograms.csv (written by posebudget since the "
+        "HTML report): the histograms are not shown.</p>";
+  }
+  if (context.Table("holes.csv")) {
+    section.charts.push_back(PanelMapChart(
+        context, "holes.csv", "",
+        ReferenceHoleValues(context, context.manifest().FindPath("resolved_study.workpiece.reference_holes"),
+                            ""),
+        "Panel map: every drill hole, coloured by its result"));
+  }
+  AddOutcomeCharts(context, section);
   return section;
 }
 

@@ -109,7 +109,9 @@ function distinct(rows, column) {
 // How many charts each study's page must show, from its CSVs.
 function expectedCharts(study, dir) {
   const has = (name) => fs.existsSync(path.join(dir, name));
-  const run = () => distinct(readCsv(dir, 'histograms.csv'), 'metric').length + 3;  // + map, loop, calibration
+  // + map, loop, calibration, and convergence when it has more than one round.
+  const rounds = has('convergence.csv') ? distinct(readCsv(dir, 'convergence.csv'), 'samples').length : 0;
+  const run = () => distinct(readCsv(dir, 'histograms.csv'), 'metric').length + 3 + (rounds > 1 ? 1 : 0);
   const manifest = JSON.parse(fs.readFileSync(path.join(dir, 'manifest.json'), 'utf8'));
   switch (manifest.study_type) {
     case 'monte_carlo': return run();

@@ -381,7 +381,10 @@ TEST_F(ReportCommandTest, EveryChartTemplateReadsItsData) {
     return titles;
   };
   Run("baseline", directory_ / "baseline");
-  ExpectChartsReadTheirData(directory_ / "baseline", run);
+  // The baseline records its figures at every block: a convergence chart.
+  std::vector<std::string> baseline = run;
+  baseline.push_back("Convergence");
+  ExpectChartsReadTheirData(directory_ / "baseline", baseline);
   Run("sweep", directory_ / "sweep");
   ExpectChartsReadTheirData(directory_ / "sweep",
                             {"Conformance (holes) against", "Panel p95 (mm) against",
@@ -605,7 +608,7 @@ TEST_F(ReportCommandTest, NamesFromAHandEditedFolderAreSafeForTheCharts) {
   ExpectChartsReadTheirData(out, {"position\\&quot;_3d (mm)", "position_inplane (mm)",
                                   "position_normal (mm)", "normality_angle (deg)",
                                   "rotation_angle (deg)", "Panel map", "Loop outcomes",
-                                  "Calibration"});
+                                  "Calibration", "Convergence"});
 }
 
 // Field names: kept when safe, made safe and distinct otherwise.
