@@ -1,6 +1,7 @@
 // posebudget run end to end, as a user runs it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "io/csv.h"
@@ -66,6 +67,28 @@ TEST_F(RunCommandTest, WritesEveryReportWithHeadersAndUnits) {
         "\"position_bin_mm\": 0.0001", "\"peak_memory_mb\"", "\"resolved_study\""}) {
     EXPECT_NE(manifest.find(key), std::string::npos) << key;
   }
+}
+
+// The terminal gives each panel figure with its u, as summary.csv and the
+// page do (it printed the bare figures: "p95 0.1735 mm", "97.73 %").
+TEST_F(RunCommandTest, TerminalSummaryGivesEachFigureWithItsU) {
+  const fs::path out = directory_ / "out";
+  const auto result = RunPosebudget("run " + kBaseline + " --samples 100 --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::vector<CsvRow> rows = ReadCsvFile((out / "summary.csv").string());
+  auto cell = [&](const std::string& metric, const std::string& column) {
+    const auto c = std::find(rows[0].fields.begin(), rows[0].fields.end(), column) - rows[0].fields.begin();
+    for (const CsvRow& row : rows) {
+      if (row.fields[0] == metric && row.fields[1] == "compensated") return row.fields[c];
+    }
+    return std::string("?");
+  };
+  const std::string p95 = "position_inplane: p95 " + cell("position_inplane", "p95") + " ± " +
+                          cell("position_inplane", "p95_u") + " mm";
+  EXPECT_NE(result.out.find(p95), std::string::npos) << p95 << "\n" << result.out;
+  const std::string holes = "holes within every spec limit: " + cell("holes", "conformance_pct") +
+                            " ± " + cell("holes", "conformance_pct_u") + " %";
+  EXPECT_NE(result.out.find(holes), std::string::npos) << holes << "\n" << result.out;
 }
 
 TEST_F(RunCommandTest, OneAndTwoThreadsGiveIdenticalBytes) {

@@ -1,8 +1,11 @@
 #include "study/types/monte_carlo.h"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "io/number_format.h"
+#include "simulation/figure_uncertainty.h"
 #include "simulation/monte_carlo.h"
 #include "study/reports/reports.h"
 #include "study/run/precision.h"
@@ -10,28 +13,38 @@
 namespace posebudget {
 namespace {
 
-std::string PanelSummary(const RunStatistics& s) {
+// "0.1735 ± 0.0039": the estimate to the digits its u justifies (two
+// significant digits of u), as the page shows it; without a u, four
+// significant digits and why there is none.
+std::string WithU(const Estimate& e, const std::string& unit) {
+  const std::string suffix = unit.empty() ? "" : " " + unit;
+  if (!e.u || !(*e.u > 0)) {
+    const std::string value = unit == "%" ? FormatFixed(e.value, 2) : ShownStatistic(e.value);
+    return value + suffix + (e.flag.empty() ? "" : " (no u: " + e.flag + ")");
+  }
+  const int decimals = std::clamp(1 - static_cast<int>(std::floor(std::log10(*e.u))), 0, 8);
+  return FormatFixed(e.value, decimals) + " ± " + FormatFixed(*e.u, decimals) + suffix;
+}
+
+std::string PanelSummary(const RunStatistics& s, double confidence) {
   std::ostringstream out;
   const HoleCounts total = s.PanelCounts();
-  out << "compensated (true) residual over " << total.drilled << " drilled holes:\n";
+  out << "compensated (true) residual over " << total.drilled << " drilled holes (± u; p99 and max"
+      << " without, " << FormatFixed(100 * confidence, 0) << " % intervals in summary.csv):\n";
   for (const Metric m : {Metric::kPositionInplane, Metric::kPositionNormal, Metric::kNormality}) {
     const MetricStatistics& stat = s.Panel(Stage::kCompensated, m);
     if (stat.count() == 0) continue;
-    out << "  " << MetricName(m) << ": p95 " << ShownStatistic(stat.Quantile(0.95)) << " "
-        << MetricUnit(m) << ", p99 " << ShownStatistic(stat.Quantile(0.99)) << ", max "
-        << ShownStatistic(stat.moments().Max());
-    if (const auto pct = stat.ConformancePct()) {
+    out << "  " << MetricName(m) << ": p95 "
+        << WithU(PanelQuantile(s, Stage::kCompensated, m, kP95Index, confidence), MetricUnit(m))
+        << ", p99 " << ShownStatistic(stat.Quantile(0.99)) << ", max " << ShownStatistic(stat.moments().Max());
+    if (stat.ConformancePct()) {
       out << ", within " << FormatNumber(*stat.spec_limit()) << " " << MetricUnit(m) << ": "
-          << FormatFixed(*pct, 2) << " %";
+          << WithU(PanelConformancePct(s, Stage::kCompensated, m, confidence), "%");
     }
     out << "\n";
   }
   if (total.attempts > 0) {
-    out << "holes within every spec limit: "
-        << FormatFixed(
-               100.0 * static_cast<double>(total.conforming) / static_cast<double>(total.attempts),
-               2)
-        << " %";
+    out << "holes within every spec limit: " << WithU(HolesConformancePct(s, confidence), "%");
     if (total.unreachable > 0) out << " (" << total.unreachable << " unreachable)";
     out << "\n";
   }
@@ -99,7 +112,7 @@ StudyOutcome RunMonteCarloStudy(const Study& study, const StudyRunOptions& optio
           << FormatFixed(result.summary.samples_done / result.summary.wall_seconds, 0)
           << " samples/s, " << result.summary.threads
           << (result.summary.threads == 1 ? " thread)\n" : " threads)\n")
-          << PanelSummary(result.statistics) << precision.record().Summary();
+          << PanelSummary(result.statistics, study.uncertainty.confidence) << precision.record().Summary();
   outcome.summary = summary.str();
   return outcome;
 }
