@@ -127,7 +127,8 @@ std::string EffectTable(const BudgetPanel& p, const std::string& metric, bool op
   const CsvTable& b = p.budget;
   const CsvTable* summary = p.context.Table("summary.csv");
   const auto all = AllOnRow(p.context, metric);
-  const auto holes = summary ? summary->FindRow({{"metric", "holes"}, {"stage", "compensated"}}) : std::nullopt;
+  std::optional<std::size_t> holes;
+  if (summary) holes = summary->FindRow({{"metric", "holes"}, {"stage", "compensated"}});
   auto all_value = [&](const std::optional<std::size_t>& row, const char* column) {
     return row ? Get(*summary, *row, column) : std::nullopt;
   };
@@ -166,10 +167,14 @@ std::string EffectTable(const BudgetPanel& p, const std::string& metric, bool op
       p.context.headlines.push_back(h);
     }
   }
-  const std::string all_text =
-      all ? "; all sources on: p95 " + ValueWithU(*summary, *all, "p95", 4, unit) +
-                (holes ? ", holes within every limit " + ValueWithU(*summary, *holes, "conformance_pct", 2, "%") : "")
-          : "";
+  std::string all_text;
+  if (all) {
+    all_text = "; all sources on: p95 " + ValueWithU(*summary, *all, "p95", 4, unit);
+    if (holes) {
+      all_text += ", holes within every limit " +
+                  ValueWithU(*summary, *holes, "conformance_pct", 2, "%");
+    }
+  }
   return HtmlTableBlock(
       metric + ": what each source costs (" + unit + ")" + (all ? "" : ""),
       {"source", "ST", "S1", "p95 without it (" + HtmlEscape(unit) + ")", "change", "holes within every limit without it",

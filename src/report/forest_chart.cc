@@ -94,4 +94,35 @@ JsonValue ForestPanel(const ForestRows& rows, const std::string& x_title,
                                             {"DOMAIN", JsonArray({range.lo - pad, range.hi + pad})}});
 }
 
+void PushP95Panels(const CsvTable& table, const std::string& dataset, const std::string& label,
+                   const std::string& reference, const std::vector<std::string>& metrics,
+                   JsonValue* panels, std::string* cut) {
+  for (const std::string& metric : metrics) {
+    const auto row = table.FindRow({{"metric", metric}});
+    const std::string unit = row ? table.Cell(*row, table.RequireColumn("unit")) : "";
+    const ForestRows rows{&table, dataset, label, reference, "p95_diff", {{"metric", metric}}, true};
+    panels->Push(ForestPanel(rows, "panel p95 minus " + reference + "'s (" + unit + ")",
+                             metric + ": panel p95", cut));
+  }
+}
+
+ChartBlock ForestChart(const std::string& title, const std::string& dataset, JsonValue panels,
+                       const std::string& cut) {
+  ChartBlock chart;
+  chart.title = title;
+  chart.how_to_read_html =
+      "Every variant ran on the same samples as the reference, so the differences are paired: "
+      "point = difference, line = its 95 % paired interval. Green: better, red: worse, grey: the "
+      "interval holds zero (no difference resolved).";
+  if (!cut.empty()) {
+    chart.how_to_read_html += " Off the axis (cut so that it shows the rest): " + cut + ".";
+  }
+  JsonValue spec = JsonValue::MakeObject();
+  spec.Set("vconcat", std::move(panels));
+  spec.Set("spacing", 18);
+  chart.spec = std::move(spec);
+  chart.datasets = {dataset};
+  return chart;
+}
+
 }  // namespace posebudget

@@ -214,33 +214,16 @@ ChartBlock SurfaceChart(const ReportContext& context, const Layouts& s) {
 }
 
 ChartBlock DifferenceChart(const Layouts& s) {
-  const CsvTable& t = *s.table;
   std::string cut;
   JsonValue panels = JsonValue::MakeArray();
-  for (const std::string& metric : s.metrics) {
-    const std::string unit = t.Cell(s.Row(s.names.front(), metric), t.RequireColumn("unit"));
-    ForestRows p95{&t, "layout_optimisation.csv", "layout", s.names.front(), "p95_diff",
-                   {{"metric", metric}}, true};
-    panels.Push(ForestPanel(p95, "panel p95 minus " + s.names.front() + "'s (" + unit + ")",
-                            metric + ": panel p95", &cut));
-  }
-  ForestRows yield{&t, "layout_optimisation.csv", "layout", s.names.front(),
-                   "holes_conformance_diff_pct", {{"metric", s.metrics.front()}}, false};
+  PushP95Panels(*s.table, "layout_optimisation.csv", "layout", s.names.front(), s.metrics, &panels,
+                &cut);
+  const ForestRows yield{s.table, "layout_optimisation.csv", "layout", s.names.front(),
+                         "holes_conformance_diff_pct", {{"metric", s.metrics.front()}}, false};
   panels.Push(ForestPanel(yield, "holes within every limit, minus " + s.names.front() + "'s (pp)",
                           "Holes within every limit", &cut));
-  ChartBlock chart;
-  chart.title = "Verified layouts against " + s.names.front();
-  chart.how_to_read_html =
-      "Every layout ran on the same samples, so the differences are paired: point = difference, "
-      "line = its 95 % paired interval. Green: better, red: worse, grey: the interval holds zero "
-      "(no difference resolved).";
-  if (!cut.empty()) chart.how_to_read_html += " Off the axis (cut so that it shows the rest): " + cut + ".";
-  JsonValue spec = JsonValue::MakeObject();
-  spec.Set("vconcat", std::move(panels));
-  spec.Set("spacing", 18);
-  chart.spec = std::move(spec);
-  chart.datasets = {"layout_optimisation.csv"};
-  return chart;
+  return ForestChart("Verified layouts against " + s.names.front(), "layout_optimisation.csv",
+                     std::move(panels), cut);
 }
 
 const char* kSearchTemplate = R"json({

@@ -98,25 +98,9 @@ std::vector<ReportSection> LayoutSections(const ReportContext& context) {
       HtmlEscape(names.front()) + "); a layout is called best only when its interval excludes zero.</p>";
   std::string cut;
   JsonValue panels = JsonValue::MakeArray();
-  for (const std::string& metric : metrics) {
-    const std::size_t row = *layouts.FindRow({{"metric", metric}});
-    const std::string unit = layouts.Cell(row, unit_c);
-    ForestRows rows{&layouts, "layouts.csv", "layout", names.front(), "p95_diff", {{"metric", metric}}, true};
-    panels.Push(ForestPanel(rows, "panel p95 minus " + names.front() + "'s (" + unit + ")",
-                            metric + ": panel p95", &cut));
-  }
-  ChartBlock diff;
-  diff.title = "Panel p95 against the baseline layout";
-  diff.how_to_read_html =
-      "One row per layout and metric: the point is the paired difference of the panel p95, the "
-      "line its paired 95 % interval. Green: better, red: worse, grey: the interval holds zero "
-      "(no difference resolved).";
-  if (!cut.empty()) diff.how_to_read_html += " Off the axis (cut so that it shows the rest): " + cut + ".";
-  JsonValue spec = JsonValue::MakeObject();
-  spec.Set("vconcat", std::move(panels));
-  spec.Set("spacing", 18);
-  diff.spec = std::move(spec);
-  diff.datasets = {"layouts.csv"};
+  PushP95Panels(layouts, "layouts.csv", "layout", names.front(), metrics, &panels, &cut);
+  ChartBlock diff = ForestChart("Panel p95 against the baseline layout", "layouts.csv",
+                                std::move(panels), cut);
   section.charts.push_back(std::move(diff));
 
   if (context.Table("layout_holes.csv")) {

@@ -198,6 +198,15 @@ std::string InputsHtml(const JsonValue& manifest);
 // axis for the panel against the Ppk target, the worst holes by id; and
 // their headlines (lowest Ppk, bad holes per panel).
 void AddCapability(const ReportContext& context, ReportSection& section);
+// One forest panel per metric of `table`'s p95_diff (rows per `label`
+// but the `reference`), appended to `panels`.
+void PushP95Panels(const CsvTable& table, const std::string& dataset, const std::string& label,
+                   const std::string& reference, const std::vector<std::string>& metrics,
+                   JsonValue* panels, std::string* cut);
+// The chart of forest `panels` (a vconcat) with the reading note and the
+// rows left off the axis.
+ChartBlock ForestChart(const std::string& title, const std::string& dataset, JsonValue panels,
+                       const std::string& cut);
 // Plot size with equal scales on x and y for points spanning the ranges.
 std::pair<int, int> EqualAspectSize(double x_span, double y_span, int max_width, int max_height);
 // The bounding box (x_min, x_max, y_min, y_max) of x_mm / y_mm of a table

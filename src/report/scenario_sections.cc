@@ -163,7 +163,8 @@ ChartBlock ScenarioMap(const ReportContext& context, const Scenarios& s) {
     if (const auto v = holes.OptionalNumber(r, value_c)) top = std::max(top, *v);
   }
   const auto limit_c = s.table->Column("spec_limit");
-  const std::optional<double> limit = limit_c ? s.table->OptionalNumber(ref_row, *limit_c) : std::nullopt;
+  std::optional<double> limit;
+  if (limit_c) limit = s.table->OptionalNumber(ref_row, *limit_c);
   const double margin = 0.06 * std::max(extent.x_max - extent.x_min, extent.y_max - extent.y_min) + 1.0;
   const auto [width, height] = EqualAspectSize(extent.x_max - extent.x_min + 2 * margin,
                                                extent.y_max - extent.y_min + 2 * margin, 230, 300);
@@ -180,7 +181,8 @@ ChartBlock ScenarioMap(const ReportContext& context, const Scenarios& s) {
                    "; a red ring marks a hole whose p95 lies beyond the limit"
              : "") +
       " (scenario_holes.csv).";
-  const std::string field = VegaString(holes.FieldName(column));
+  std::string beyond = "false";
+  if (limit) beyond = "datum[" + VegaString(holes.FieldName(column)) + "] > " + FormatNumber(*limit);
   chart.spec = SpecFromTemplate(
       kScenarioMapTemplate,
       {{"NAMES", names}, {"WIDTH", width}, {"HEIGHT", height},
@@ -188,40 +190,22 @@ ChartBlock ScenarioMap(const ReportContext& context, const Scenarios& s) {
        {"YDOMAIN", JsonArray({extent.y_min - margin, extent.y_max + margin})},
        {"VALUE", holes.FieldName(column)}, {"LEGEND", AxisTitle(legend)},
        {"CDOMAIN", JsonArray({0.0, limit.value_or(std::max(top, 1e-9))})},
-       {"BEYOND", limit ? "datum[" + field + "] > " + FormatNumber(limit.value_or(0)) : std::string("false")}});
+       {"BEYOND", beyond}});
   chart.datasets = {"scenario_holes.csv"};
   return chart;
 }
 
 // The forest plots: holes within every limit, then each metric's p95.
 ChartBlock DifferenceChart(const Scenarios& s) {
-  const CsvTable& t = *s.table;
   std::string cut;
   JsonValue panels = JsonValue::MakeArray();
-  ForestRows yield{&t, "scenarios.csv", "scenario", s.names.front(), "holes_conformance_diff_pct",
-                   {{"metric", s.metrics.front()}}, false};
+  const ForestRows yield{s.table, "scenarios.csv", "scenario", s.names.front(),
+                         "holes_conformance_diff_pct", {{"metric", s.metrics.front()}}, false};
   panels.Push(ForestPanel(yield, "holes within every limit, minus " + s.names.front() + "'s (pp)",
                           "Holes within every limit", &cut));
-  for (const std::string& metric : s.metrics) {
-    const std::string unit = t.Cell(s.Row(s.names.front(), metric), t.RequireColumn("unit"));
-    ForestRows p95{&t, "scenarios.csv", "scenario", s.names.front(), "p95_diff",
-                   {{"metric", metric}}, true};
-    panels.Push(ForestPanel(p95, "panel p95 minus " + s.names.front() + "'s (" + unit + ")",
-                            metric + ": panel p95", &cut));
-  }
-  ChartBlock chart;
-  chart.title = "Paired differences against " + s.names.front();
-  chart.how_to_read_html =
-      "Every scenario ran on the same samples as the reference, so the differences are paired: "
-      "point = difference, line = its 95 % paired interval. Green: better, red: worse, grey: the "
-      "interval holds zero (no difference resolved).";
-  if (!cut.empty()) chart.how_to_read_html += " Off the axis (cut so that it shows the rest): " + cut + ".";
-  JsonValue spec = JsonValue::MakeObject();
-  spec.Set("vconcat", std::move(panels));
-  spec.Set("spacing", 18);
-  chart.spec = std::move(spec);
-  chart.datasets = {"scenarios.csv"};
-  return chart;
+  PushP95Panels(*s.table, "scenarios.csv", "scenario", s.names.front(), s.metrics, &panels, &cut);
+  return ForestChart("Paired differences against " + s.names.front(), "scenarios.csv",
+                     std::move(panels), cut);
 }
 
 }  // namespace
