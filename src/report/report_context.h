@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,9 @@ std::vector<ReportSection> MonteCarloSections(const ReportContext& context);
 std::vector<ReportSection> BudgetSections(const ReportContext& context);
 std::vector<ReportSection> LayoutSections(const ReportContext& context);
 std::vector<ReportSection> SweepSections(const ReportContext& context);
+std::vector<ReportSection> ScenarioSections(const ReportContext& context);
+std::vector<ReportSection> LayoutOptimisationSections(const ReportContext& context);
+std::vector<ReportSection> AllocationSections(const ReportContext& context);
 std::vector<ReportSection> GenericSections(const ReportContext& context);
 
 // Shared pieces.
@@ -132,6 +136,77 @@ std::string WithUncertainty(const CsvTable& table, std::size_t row, const std::s
 // the manifest) for a coordinate beyond kMaxLengthMm, as no study can give.
 JsonValue ReferenceHoleValues(const ReportContext& context, const JsonValue* holes,
                               const std::string& layout);
+// Compact HTML for a table cell: "x ± u unit", or "x [lo, hi] unit" when the
+// table has no u for the row, or "x unit"; empty for an empty cell. The
+// number is shown at `decimals`.
+std::string ValueWithU(const CsvTable& table, std::size_t row, const std::string& column,
+                       int decimals, const std::string& unit);
+// A paired difference: "+x [lo, hi] unit" (signed), from `column` and
+// `column`_ci_lo/_ci_hi; empty for an empty cell.
+std::string SignedWithCi(const CsvTable& table, std::size_t row, const std::string& column,
+                         int decimals, const std::string& unit);
+// Whether `column`'s interval [`column`_ci_lo, _ci_hi] of the row lies wholly
+// below (-1) or above (+1) zero; 0 when it holds zero or is missing.
+int IntervalSign(const CsvTable& table, std::size_t row, const std::string& column);
+// A table of HTML cells, in a block that scrolls sideways within the page
+// (never wider than the viewport); `collapsed` puts it in a closed
+// <details> whose summary is `title`.
+std::string HtmlTableBlock(const std::string& title, const std::vector<std::string>& header,
+                           const std::vector<std::vector<std::string>>& rows, bool collapsed);
+// An axis range for intervals [lo_i, hi_i] (and zero) that one far outlier
+// cannot stretch: the span of all ends unless the largest |end| exceeds
+// 4 x the median row extent, then cut there. `cut` lists the rows (their
+// labels) left partly off the axis.
+struct RobustRange {
+  double lo = 0, hi = 0;
+  std::vector<std::string> cut;
+};
+RobustRange RobustIntervalRange(const std::vector<std::string>& labels,
+                                const std::vector<double>& lo, const std::vector<double>& hi);
+// The rows of a forest plot: `table` (read as `dataset`), one row per
+// `label` value but `exclude_label` (the reference, its difference 0 by
+// definition), kept where each `keep` column equals its value; the paired
+// difference `diff` with `diff`_ci_lo / _ci_hi.
+struct ForestRows {
+  const CsvTable* table = nullptr;
+  std::string dataset, label, exclude_label, diff;
+  std::vector<std::pair<std::string, std::string>> keep;
+  bool lower_is_better = true;
+};
+// One panel of a forest plot (a Vega-Lite unit spec; several go in a
+// vconcat). The labels of rows left partly off the axis are appended to
+// `cut_note`.
+JsonValue ForestPanel(const ForestRows& rows, const std::string& x_title,
+                      const std::string& panel_title, std::string* cut_note);
+// Decimals that show two significant digits of `u` (at most 6); -1 when
+// there is no u or it is 0 (an exact value: show it as the file gives it).
+int DecimalsForU(std::optional<double> u);
+// The unit of a parameter path from its last segment with one ("_mm",
+// "_um", "_deg", "_pct" as "%"), e.g. "mm" for
+// errors.reference_holes.position_mm.max; "" if none.
+std::string UnitOfPath(const std::string& path);
+// "δp = 0.2 mm, δr = 1 deg, at most 5 corrections": the compensation loop's
+// tolerances from the manifest's resolved study, which every figure
+// depends on; "" when the manifest has none.
+std::string LoopTolerances(const JsonValue& manifest);
+// The run's inputs (robot, tracker, cell, error sources with their
+// distributions, loop tolerances, spec, samples, seed, the type's own
+// settings) from the manifest's resolved study: a collapsed table; "" for a
+// manifest without one.
+std::string InputsHtml(const JsonValue& manifest);
+// Appends to `section` (a run's) the capability tables: Ppk and ppm per
+// axis for the panel against the Ppk target, the worst holes by id; and
+// their headlines (lowest Ppk, bad holes per panel).
+void AddCapability(const ReportContext& context, ReportSection& section);
+// One forest panel per metric of `table`'s p95_diff (rows per `label`
+// but the `reference`), appended to `panels`.
+void PushP95Panels(const CsvTable& table, const std::string& dataset, const std::string& label,
+                   const std::string& reference, const std::vector<std::string>& metrics,
+                   JsonValue* panels, std::string* cut);
+// The chart of forest `panels` (a vconcat) with the reading note and the
+// rows left off the axis.
+ChartBlock ForestChart(const std::string& title, const std::string& dataset, JsonValue panels,
+                       const std::string& cut);
 // Plot size with equal scales on x and y for points spanning the ranges.
 std::pair<int, int> EqualAspectSize(double x_span, double y_span, int max_width, int max_height);
 // The bounding box (x_min, x_max, y_min, y_max) of x_mm / y_mm of a table

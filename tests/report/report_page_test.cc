@@ -381,7 +381,10 @@ TEST_F(ReportCommandTest, EveryChartTemplateReadsItsData) {
     return titles;
   };
   Run("baseline", directory_ / "baseline");
-  ExpectChartsReadTheirData(directory_ / "baseline", run);
+  // The baseline records its figures at every block: a convergence chart.
+  std::vector<std::string> baseline = run;
+  baseline.push_back("Convergence");
+  ExpectChartsReadTheirData(directory_ / "baseline", baseline);
   Run("sweep", directory_ / "sweep");
   ExpectChartsReadTheirData(directory_ / "sweep",
                             {"Conformance (holes) against", "Panel p95 (mm) against",
@@ -392,8 +395,42 @@ TEST_F(ReportCommandTest, EveryChartTemplateReadsItsData) {
   std::set<std::string> metrics;
   for (std::size_t r = 0; r < table.row_count(); ++r) metrics.insert(table.Cell(r, 1));
   for (std::size_t k = 0; k < metrics.size(); ++k) budget.push_back("Contributors to");
-  for (std::size_t k = 0; k < metrics.size(); ++k) budget.push_back("Per-hole ST");
+  // A per-hole map only where a hole's ST of the metric's top source lies
+  // outside the panel's beyond its interval.
+  for (const std::string& metric : metrics) {
+    std::optional<std::size_t> top;
+    const std::size_t st = table.RequireColumn("st");
+    for (std::size_t r = 0; r < table.row_count(); ++r) {
+      if (table.Cell(r, 1) == metric && table.Cell(r, 3) == "panel" &&
+          (!top || table.Number(r, st) > table.Number(*top, st))) {
+        top = r;
+      }
+    }
+    bool differs = false;
+    for (std::size_t r = 0; r < table.row_count(); ++r) {
+      if (table.Cell(r, 1) != metric || table.Cell(r, 0) != table.Cell(*top, 0) ||
+          table.Cell(r, 3) == "panel") {
+        continue;
+      }
+      differs = differs || table.Number(r, table.RequireColumn("st_ci_lo")) > table.Number(*top, st) ||
+                table.Number(r, table.RequireColumn("st_ci_hi")) < table.Number(*top, st);
+    }
+    if (differs) budget.push_back("Per-hole ST");
+  }
   ExpectChartsReadTheirData(directory_ / "budget", with_run(budget));
+  // What removing each source buys, in the metric's unit and in yield
+  // (budget.csv had the p95 without it only, and the page ST only).
+  const std::size_t panel_row = *table.FindRow({{"scope", "panel"}});
+  for (const char* column : {"p95_without", "holes_conformance_without_pct"}) {
+    EXPECT_TRUE(table.OptionalNumber(panel_row, table.RequireColumn(column))) << column;
+  }
+  // 12 samples give no u (fewer than kMinSamplesForUncertainty): the columns are there, empty.
+  for (const char* column : {"p95_without_u", "p95_without_ci_lo", "holes_conformance_without_pct_u"}) {
+    EXPECT_TRUE(table.HasColumn(column)) << column;
+  }
+  const std::string budget_html = ReadWholeFile(directory_ / "budget" / "report.html");
+  EXPECT_NE(budget_html.find(": what each source costs (mm)"), std::string::npos);
+  EXPECT_NE(budget_html.find("; without it the panel p95 is "), std::string::npos);
   // The layouts study without its leave-one-out and move runs (6 of 86).
   WriteWholeFile(directory_ / "layouts.yaml", testing::ShippedStudyText("layouts"));
   const auto layouts = RunPosebudget("run " + (directory_ / "layouts.yaml").string() +
@@ -406,6 +443,63 @@ TEST_F(ReportCommandTest, EveryChartTemplateReadsItsData) {
   std::vector<std::string> layout_titles = {"Panel p95 against the baseline layout"};
   for (std::size_t k = 0; k < names.size(); ++k) layout_titles.push_back("Panel map, layout");
   ExpectChartsReadTheirData(directory_ / "layouts", with_run(layout_titles));
+}
+
+// The decision studies have pages of their own (they once showed every CSV
+// as a table, "No headline figures in this folder"): answers first, each
+// with a unit and an uncertainty, and charts that read their data.
+TEST_F(ReportCommandTest, DecisionStudiesHaveTheirOwnPages) {
+  const std::vector<std::string> run = {"position_3d (mm)", "position_inplane (mm)",
+                                        "position_normal (mm)", "normality_angle (deg)", "rotation_angle (deg)",
+                                        "Panel map", "Loop outcomes", "Calibration"};
+  auto with_run = [&](std::vector<std::string> titles) {
+    titles.insert(titles.end(), run.begin(), run.end());
+    return titles;
+  };
+  Run("scenarios", directory_ / "scenarios");
+  ExpectChartsReadTheirData(directory_ / "scenarios",
+                            with_run({"Paired differences against baseline",
+                                      "Panel map per scenario: position_inplane p95"}));
+  Run("layout_optimisation", directory_ / "layout_optimisation");
+  ExpectChartsReadTheirData(
+      directory_ / "layout_optimisation",
+      with_run({"Reference holes of every verified layout", "Verified layouts against workpiece",
+                "Search: every layout", "Panel map, recommended layout"}));
+  for (const std::string study : {"scenarios", "layout_optimisation"}) {
+    const std::string html = ReadWholeFile(directory_ / study / "report.html");
+    EXPECT_EQ(html.find("no charts for study type"), std::string::npos) << study;
+    EXPECT_EQ(html.find("No headline figures"), std::string::npos) << study;
+    const std::size_t first = html.find("<li class=\"headline\"");
+    ASSERT_NE(first, std::string::npos) << study;
+    const std::string headline = html.substr(first, html.find("</li>", first) - first);
+    // 12 samples are too few for a batch-means u: the interval stands for it.
+    EXPECT_TRUE(headline.find(" ± ") != std::string::npos || headline.find(" [") != std::string::npos)
+        << headline;
+    EXPECT_TRUE(headline.find(" mm") != std::string::npos || headline.find(" %") != std::string::npos)
+        << headline;
+  }
+}
+
+TEST(ReportPageTest, AllocationPageAnswersWithTheFreshSeedCheck) {
+  ReportFiles files;
+  files["manifest.json"] = R"({"study_name": "a", "study_type": "allocation"})";
+  files["cost_allocation.csv"] =
+      "item,kind,value,value_u,ci_lo,ci_hi,lower_bound,upper_bound,cost_model,cost,cost_u,status\n"
+      "errors.reference_holes.position_mm.max,parameter,0.1724609375,0.00237,0.1678,0.1771,0.05,"
+      "0.3,0 + 2/t,11.5968,0.1594,confirmed\n"
+      "total_cost,total,,,,,,,,25.7594,0.2485,confirmed\n"
+      "target_conformance_pct,target,99,,,,,,,,,95 % interval's lower end\n"
+      "holes_conformance_pct_fresh_seed_2,conformance,99.2,0.04,99.12,99.28,,,,,,meets the target\n";
+  const std::string html = BuildReportHtml(files, "f");
+  EXPECT_EQ(html.find("no charts for study type"), std::string::npos);
+  EXPECT_NE(html.find("errors.reference_holes.position_mm.max = <b><span class=\"value\">0.1725"
+                      "</span> ± 0.0024 [0.1678, 0.1771] mm</b>, cost 11.60 ± 0.16"),
+            std::string::npos);
+  EXPECT_NE(html.find("Fresh-seed check: <b><span class=\"value\">99.20</span> ± 0.04 [99.12, "
+                      "99.28] %</b> of holes within every limit, against 99 %"),
+            std::string::npos);
+  EXPECT_NE(html.find("Total cost <b><span class=\"value\">25.76</span> ± 0.25</b>"),
+            std::string::npos);
 }
 
 // Replaces the first `from` in `file` of `folder` by `to`.
@@ -514,7 +608,7 @@ TEST_F(ReportCommandTest, NamesFromAHandEditedFolderAreSafeForTheCharts) {
   ExpectChartsReadTheirData(out, {"position\\&quot;_3d (mm)", "position_inplane (mm)",
                                   "position_normal (mm)", "normality_angle (deg)",
                                   "rotation_angle (deg)", "Panel map", "Loop outcomes",
-                                  "Calibration"});
+                                  "Calibration", "Convergence"});
 }
 
 // Field names: kept when safe, made safe and distinct otherwise.
@@ -533,10 +627,10 @@ TEST(CsvTableTest, FieldNamesAreSafeForVegaLiteAndDistinct) {
 TEST(ReportPageTest, UnknownStudyTypeFallsBackToTablesOfEveryCsv) {
   ReportFiles files;
   files["manifest.json"] =
-      R"({"study_name": "future", "study_type": "scenarios", "reports": ["scenarios.csv"]})";
+      R"({"study_name": "future", "study_type": "future_type", "reports": ["scenarios.csv"]})";
   files["scenarios.csv"] = "scenario,p95_mm\nhot <shop>,0.25\n";
   const std::string html = BuildReportHtml(files, "f");
-  EXPECT_NE(html.find("no charts for study type 'scenarios'"), std::string::npos);
+  EXPECT_NE(html.find("no charts for study type 'future_type'"), std::string::npos);
   EXPECT_NE(html.find("<td>hot &lt;shop&gt;</td><td>0.25</td>"), std::string::npos);
   files["manifest.json"] = R"({"study_name": "x"})";
   EXPECT_THROW(BuildReportHtml(files, "f"), InputError);
@@ -557,6 +651,70 @@ TEST(ReportPageTest, HeadlineCarriesUncertaintyWhenTheSummaryHasIt) {
             std::string::npos)
       << html.substr(html.find("<ul class=\"headlines\">"), 1200);
   EXPECT_NE(html.find("data-value=\"98.5\""), std::string::npos);
+}
+
+// Every page lists the run's inputs (once only a hash) and says which loop
+// tolerances its answers hold for.
+TEST(ReportPageTest, EveryPageShowsItsInputsAndTheLoopTolerances) {
+  ReportFiles files;
+  files["manifest.json"] = R"({"study_name": "i", "study_type": "future_type", "samples": 40,
+      "seed": 7, "reports": [], "resolved_study": {
+        "robot": {"name": "KUKA KR 500", "source": "x"},
+        "tracker": {"name": "AT500", "noise": {"given_as": "mpe"}},
+        "errors": {"robot_kinematics": {"enabled": true, "a_mm": {"normal": 0.6}},
+                   "temperature": {"enabled": false, "delta_k": {"uniform": 2}}},
+        "compensation": {"position_tolerance_mm": 0.05, "angle_tolerance_deg": 0.2,
+                         "max_iterations": 5},
+        "spec": {"position_mm": 0.2}}})";
+  const std::string html = BuildReportHtml(files, "f");
+  for (const char* text :
+       {"<summary>Inputs: robot, tracker, cell, error sources, loop, spec",
+        "<td>robot</td><td>KUKA KR 500</td>", "<td>tracker</td><td>AT500; noise: given_as mpe</td>",
+        "<td>error source robot_kinematics</td><td>a_mm: normal 0.6</td>",
+        "<td>error source temperature</td><td>off; delta_k: uniform 2</td>",
+        "<td>compensation loop</td><td>δp = 0.05 mm, δr = 0.2 deg, at most 5 corrections</td>",
+        "<td>samples</td><td>40</td>", "<td>seed</td><td>7</td>",
+        "These figures hold for the loop's δp = 0.05 mm, δr = 0.2 deg, at most 5 corrections, 40 "
+        "samples and seed 7"}) {
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  }
+}
+
+// The baseline page shows the capability (computed, once never shown):
+// the lowest panel Ppk against the target, the bad holes per panel and the
+// worst holes by id, worst first.
+TEST(ReportPageTest, CapabilityAndTheWorstHolesAreOnThePage) {
+  ReportFiles files;
+  files["manifest.json"] = R"({"study_name": "c", "study_type": "monte_carlo",
+      "resolved_study": {"spec": {"position_mm": 0.2}}})";
+  files["summary.csv"] =
+      "metric,stage,unit,n,p95,spec_limit,conformance_pct,conformance_pct_u,conformance_pct_ci_lo,"
+      "conformance_pct_ci_hi\n"
+      "holes,compensated,,200,,,97.5,0.5,96.5,98.5\n";
+  files["capability.csv"] =
+      "scope,hole_id,axis,n,mean_mm,std_mm,lsl_mm,usl_mm,ppk,ppk_u,ppk_ci_lo,ppk_ci_hi,"
+      "ppm_out_of_spec,ppm_out_of_spec_ci_lo,ppm_out_of_spec_ci_hi\n"
+      "panel,,tag_x,200,0,0.06,-0.2,0.2,1.1,0.03,1.04,1.16,900,300,2000\n"
+      "panel,,tag_y,200,0,0.07,-0.2,0.2,0.958,0.035,0.873,1.044,6182,3203,10763\n"
+      "hole,A-1,tag_x,100,0,0.06,-0.2,0.2,1.2,0.1,1.0,1.4,0,0,30000\n"
+      "hole,B-2,tag_x,100,0,0.08,-0.2,0.2,0.75,0.11,0.5,0.9,10000,2000,50000\n";
+  files["holes.csv"] =
+      "hole_id,x_mm,y_mm,z_mm,position_inplane_p95_mm,position_inplane_p95_mm_u,conformance_pct,"
+      "conformance_pct_u\n"
+      "A-1,0,0,0,0.15,0.01,100,0.5\n"
+      "B-2,100,0,0,0.21,0.02,95,2.1\n";
+  const std::string html = BuildReportHtml(files, "f");
+  for (const char* text :
+       {"Capability: lowest panel Ppk <b><span class=\"value\">0.958</span> ± 0.035 [0.873, "
+        "1.044]</b> along tag_y against a target of 1.33; 6182 [3203, 10763] ppm beyond a limit",
+        // 2 holes a panel x (100 - 97.5) % = 0.05 [0.03, 0.07].
+        "<b><span class=\"value\">0.05</span> ± 0.01 [0.03, 0.07]</b> holes beyond a limit "
+        "expected per 2-hole panel",
+        "id=\"ppk-target\"", "data-lo=\"0.873\" data-hi=\"1.044\"",
+        "<tr><td>1</td><td><b>B-2</b></td><td>100, 0</td><td>95.0 ± 2.1 %</td><td>0.210 ± 0.020"
+        "</td><td>0.75 ± 0.11</td><td>tag_x</td></tr><tr><td>2</td><td><b>A-1</b></td>"}) {
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  }
 }
 
 }  // namespace
