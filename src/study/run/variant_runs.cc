@@ -45,7 +45,9 @@ Study ReadVariantStudy(const Study& study, const std::function<void(StudyTree*)>
 VariantResult RunStudyVariant(const Study& variant, std::int64_t count,
                               const std::vector<HoleValue>& values, StudyProgress& progress) {
   const InverseKinematics ik = MakeInverseKinematics(variant);
-  return RunVariant(variant, StudyVariant(variant), ik, count, values, progress);
+  Variant v = StudyVariant(variant);
+  v.workpiece_frame_error = false;  // their values are residual metrics, conformance, corrections
+  return RunVariant(variant, v, ik, count, values, progress);
 }
 
 PairedComparison PairedMeanDifference(const std::vector<double>& x, const std::vector<double>& y,
@@ -160,6 +162,7 @@ VariantResult RunVariant(const Study& study, const Variant& variant, const Inver
   inputs.ik = &ik;
   inputs.sources = variant.sources;
   inputs.compensation = variant.compensation;
+  inputs.workpiece_frame_error = variant.workpiece_frame_error;
   VariantResult result{
       {},
       RunStatistics(holes, study.spec, study.resolution, variant.compensation.max_corrections),

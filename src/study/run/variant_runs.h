@@ -24,6 +24,10 @@ struct Variant {
   const ErrorModel* errors = nullptr;
   SourceMask sources = AllSourcesOn();
   CompensationSettings compensation;
+  // Whether each hole's workpiece-frame error is computed (a HoleValue may
+  // read it: LayoutRunValues does); the variant studies' runs
+  // (RunStudyVariant: scenarios, sweep points, allocation) skip it.
+  bool workpiece_frame_error = true;
 };
 Variant StudyVariant(const Study& study);
 
@@ -103,6 +107,7 @@ HoleValue Corrections();
 Study ReadVariantStudy(const Study& study, const std::function<void(StudyTree*)>& edit);
 // Runs such a variant study on its own cell and settings (its seed: common
 // random numbers with every other variant of the same seed).
+// Its runs skip the workpiece-frame error: no value of theirs reads it.
 VariantResult RunStudyVariant(const Study& variant, std::int64_t count,
                               const std::vector<HoleValue>& values, StudyProgress& progress);
 
