@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <map>
 
 #include "geometry/pose_math.h"
@@ -288,94 +289,115 @@ std::vector<Vec2> ReadUvList(const ConfigReader& r, const std::string& key) {
   return points;
 }
 
+namespace {
+
+// The surface's shape: a cylinder or a plane.
+WorkpieceSurface ReadSurfaceShape(const ConfigReader& s) {
+  const bool cylinder = s.Has("cylinder"), plane = s.Has("plane");
+  if (cylinder == plane) s.Fail("", "expected exactly one of 'cylinder' or 'plane'");
+  std::optional<WorkpieceSurface> surface;
+  if (cylinder) {
+    s.ReadMap("cylinder", [&](const ConfigReader& c) {
+      const Vec3 point = ReadPoint(c, "axis_point_mm");
+      const Vec3 axis = ReadDirection(c, "axis_direction");
+      const double radius = c.Number("radius_mm", GreaterThan(0));
+      const Vec3 reference = ReadDirection(c, "reference_direction");
+      if (axis.cross(reference).norm() < 1e-3) {
+        c.Fail("reference_direction", "must not be parallel to the axis");
+      }
+      const std::string normal =
+          c.Choice("normal", {"away_from_axis", "towards_axis"}, "away_from_axis");
+      surface = WorkpieceSurface::Cylinder(point, axis, radius, reference, normal == "towards_axis");
+    });
+  } else {
+    s.ReadMap("plane", [&](const ConfigReader& p) {
+      const Vec3 origin = ReadPoint(p, "origin_mm");
+      const Vec3 u = ReadDirection(p, "u_axis");
+      const Vec3 v = ReadDirection(p, "v_axis");
+      if (u.cross(v).norm() < 1e-3) p.Fail("v_axis", "must not be parallel to u_axis");
+      surface = WorkpieceSurface::Plane(origin, u, v);
+    });
+  }
+  return *surface;
+}
+
+// Whether some point of the zone clears every drill hole by the keep-out,
+// checked on a 201 x 201 grid over the zone's box.
+bool ZoneClearsDrillHoles(const WorkpieceSurface& surface, const SurfaceZone& zone,
+                          const WorkpieceDesign& design) {
+  Vec2 lo = zone.polygon_uv_mm[0], hi = lo;
+  for (const Vec2& p : zone.polygon_uv_mm) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  for (int i = 0; i <= 200; ++i) {
+    for (int j = 0; j <= 200; ++j) {
+      const Vec2 uv(lo.x() + (hi.x() - lo.x()) * i / 200.0, lo.y() + (hi.y() - lo.y()) * j / 200.0);
+      if (PolygonSignedDistance(zone.polygon_uv_mm, uv) > 0.0) continue;
+      const Vec3 p = surface.Point(uv);
+      bool clear = true;
+      for (const DrillHole& h : design.drill_holes) {
+        clear = clear && (h.o_T_h.translation() - p).norm() >= surface.keep_out.drill_hole_mm;
+      }
+      if (clear) return true;
+    }
+  }
+  return false;
+}
+
+SurfaceZone ReadZone(const ConfigReader& z, const WorkpieceSurface& surface,
+                     const WorkpieceDesign& design) {
+  SurfaceZone zone;
+  zone.name = z.String("name");
+  const std::string what = "zone '" + zone.name + "'";
+  zone.polygon_uv_mm = ReadUvList(z, "polygon_uv_mm");
+  if (zone.polygon_uv_mm.size() < 3 || PolygonArea(zone.polygon_uv_mm) < 1e-6) {
+    z.Fail("polygon_uv_mm",
+           what + " is empty: its polygon needs at least 3 vertices " + "enclosing a non-zero area");
+  }
+  if (PolygonSelfIntersects(zone.polygon_uv_mm)) {
+    z.Fail("polygon_uv_mm", what + ": the polygon's edges cross each other");
+  }
+  for (const Vec2& p : zone.polygon_uv_mm) {
+    if (std::abs(p.x()) >= surface.MaxAbsU()) {
+      z.Fail("polygon_uv_mm", what + ": u must lie within (-pi R, pi R) on the cylinder");
+    }
+  }
+  if (!ZoneClearsDrillHoles(surface, zone, design)) {
+    z.Fail("polygon_uv_mm", what + " is infeasible: no point of it is " +
+                                FormatNumber(surface.keep_out.drill_hole_mm) +
+                                " mm (keep_out.drill_hole_mm) clear of every drill hole");
+  }
+  return zone;
+}
+
+}  // namespace
+
 std::optional<WorkpieceSurface> ReadWorkpieceSurface(const ConfigReader& workpiece,
                                                      const WorkpieceDesign& design) {
   std::optional<WorkpieceSurface> surface;
   workpiece.ReadOptionalMap("surface", [&](const ConfigReader& s) {
-    const bool cylinder = s.Has("cylinder"), plane = s.Has("plane");
-    if (cylinder == plane) s.Fail("", "expected exactly one of 'cylinder' or 'plane'");
-    if (cylinder) {
-      s.ReadMap("cylinder", [&](const ConfigReader& c) {
-        const Vec3 point = ReadPoint(c, "axis_point_mm");
-        const Vec3 axis = ReadDirection(c, "axis_direction");
-        const double radius = c.Number("radius_mm", GreaterThan(0));
-        const Vec3 reference = ReadDirection(c, "reference_direction");
-        if (axis.cross(reference).norm() < 1e-3) {
-          c.Fail("reference_direction", "must not be parallel to the axis");
-        }
-        const std::string normal =
-            c.Choice("normal", {"away_from_axis", "towards_axis"}, "away_from_axis");
-        surface =
-            WorkpieceSurface::Cylinder(point, axis, radius, reference, normal == "towards_axis");
-      });
-    } else {
-      s.ReadMap("plane", [&](const ConfigReader& p) {
-        const Vec3 origin = ReadPoint(p, "origin_mm");
-        const Vec3 u = ReadDirection(p, "u_axis");
-        const Vec3 v = ReadDirection(p, "v_axis");
-        if (u.cross(v).norm() < 1e-3) p.Fail("v_axis", "must not be parallel to u_axis");
-        surface = WorkpieceSurface::Plane(origin, u, v);
-      });
-    }
+    surface = ReadSurfaceShape(s);
     s.ReadOptionalMap("keep_out", [&](const ConfigReader& k) {
       surface->keep_out.drill_hole_mm = k.Number("drill_hole_mm", 0.0, AtLeast(0));
       surface->keep_out.reference_hole_mm = k.Number("reference_hole_mm", 0.0, AtLeast(0));
     });
-    std::map<std::string, int> names;
+    std::set<std::string> names;
     if (s.Has("zones"))
-      s.ForEachMap("zones", [&](const ConfigReader& z, int index) {
-        SurfaceZone zone;
-        zone.name = z.String("name");
-        if (!names.emplace(zone.name, index).second) z.Fail("name", "duplicate zone name");
-        const std::string what = "zone '" + zone.name + "'";
-        zone.polygon_uv_mm = ReadUvList(z, "polygon_uv_mm");
-        if (zone.polygon_uv_mm.size() < 3 || PolygonArea(zone.polygon_uv_mm) < 1e-6) {
-          z.Fail("polygon_uv_mm", what + " is empty: its polygon needs at least 3 vertices " +
-                                      "enclosing a non-zero area");
-        }
-        if (PolygonSelfIntersects(zone.polygon_uv_mm)) {
-          z.Fail("polygon_uv_mm", what + ": the polygon's edges cross each other");
-        }
-        for (const Vec2& p : zone.polygon_uv_mm) {
-          if (std::abs(p.x()) >= surface->MaxAbsU()) {
-            z.Fail("polygon_uv_mm", what + ": u must lie within (-pi R, pi R) on the cylinder");
-          }
-        }
-        // Infeasible: no point of the zone clears every drill hole. Checked on
-        // a 201 x 201 grid over the zone's box.
-        Vec2 lo = zone.polygon_uv_mm[0], hi = lo;
-        for (const Vec2& p : zone.polygon_uv_mm) {
-          lo = lo.cwiseMin(p);
-          hi = hi.cwiseMax(p);
-        }
-        bool feasible = false;
-        for (int i = 0; i <= 200 && !feasible; ++i) {
-          for (int j = 0; j <= 200 && !feasible; ++j) {
-            const Vec2 uv(lo.x() + (hi.x() - lo.x()) * i / 200.0,
-                          lo.y() + (hi.y() - lo.y()) * j / 200.0);
-            if (PolygonSignedDistance(zone.polygon_uv_mm, uv) > 0.0) continue;
-            const Vec3 p = surface->Point(uv);
-            bool clear = true;
-            for (const DrillHole& h : design.drill_holes) {
-              clear =
-                  clear && (h.o_T_h.translation() - p).norm() >= surface->keep_out.drill_hole_mm;
-            }
-            feasible = clear;
-          }
-        }
-        if (!feasible) {
-          z.Fail("polygon_uv_mm", what + " is infeasible: no point of it is " +
-                                      FormatNumber(surface->keep_out.drill_hole_mm) +
-                                      " mm (keep_out.drill_hole_mm) clear of every drill hole");
-        }
-        surface->zones.push_back(zone);
+      s.ForEachMap("zones", [&](const ConfigReader& z, int) {
+        // The name is checked first, as each zone is read.
+        const std::string name = z.String("name");
+        if (!names.insert(name).second) z.Fail("name", "duplicate zone name");
+        surface->zones.push_back(ReadZone(z, *surface, design));
       });
   });
   return surface;
 }
 
-void ReadCellLayout(const ConfigReader& r, CellDesign* cell) {
-  cell->name = r.String("name");
+namespace {
+
+// The ERS points: at least 3, not degenerate for a station transfer.
+void ReadErsPoints(const ConfigReader& r, CellDesign* cell) {
   std::vector<Vec3> ers;
   r.ForEachMap("ers_points", [&](const ConfigReader& e, int) {
     cell->ers_ids.push_back(e.String("id"));
@@ -390,80 +412,98 @@ void ReadCellLayout(const ConfigReader& r, CellDesign* cell) {
     r.Fail("ers_points",
            "the ERS points cannot define a station transfer: " + check.report.message);
   }
-  std::map<std::string, int> station_index;
-  r.ForEachMap("stations", [&](const ConfigReader& s, int index) {
+}
+
+void ReadStations(const ConfigReader& r, CellDesign* cell) {
+  std::set<std::string> ids;
+  r.ForEachMap("stations", [&](const ConfigReader& s, int) {
     TrackerStation station;
     station.id = s.String("id");
     station.w_T_l = ReadPoseKey(s, "pose");
-    if (!station_index.emplace(station.id, index).second) s.Fail("id", "duplicate station id");
+    if (!ids.insert(station.id).second) s.Fail("id", "duplicate station id");
     cell->stations.push_back(station);
   });
   if (cell->stations.empty()) r.Fail("stations", "at least one tracker station is needed");
+}
+
+Joints JointsDeg(const ConfigReader& reader, const std::string& key) {
+  const std::vector<double> v = reader.Numbers(key, kRobotJoints, Within(kMaxAngleDeg));
+  Joints q;
+  for (int i = 0; i < kRobotJoints; ++i) q[i] = DegToRad(v[i]);
+  return q;
+}
+
+// The station a step measures from: one of the cell's, the first by default.
+int StationOf(const ConfigReader& reader, const std::string& key, const CellDesign& cell) {
+  std::vector<std::string> ids;
+  for (const TrackerStation& s : cell.stations) ids.push_back(s.id);
+  const std::string id = reader.Choice(key, ids, ids.front());
+  return static_cast<int>(std::find(ids.begin(), ids.end(), id) - ids.begin());
+}
+
+void ReadToolStep(const ConfigReader& t, const CellDesign& cell, CalibrationPlan* plan) {
+  plan->tool_station = StationOf(t, "station", cell);
+  plan->gauge_heights_mm = t.Numbers("gauge_heights_mm", -1, Within(kMaxLengthMm, GreaterThan(0)));
+  plan->gauge_points_per_height =
+      static_cast<int>(t.Integer("gauge_points_per_height", 6, IntegerAtLeast(1)));
+  plan->gauge_sector_deg = t.Number("gauge_sector_deg", 150.0, InRange(10, 360));
+  plan->end_face_points = static_cast<int>(t.Integer("end_face_points", 6, IntegerAtLeast(3)));
+  plan->end_face_radius_fraction = t.Number("end_face_radius_fraction", 0.6, InRange(0.05, 1.0));
+  if (plan->gauge_heights_mm.size() * plan->gauge_points_per_height < 5) {
+    t.Fail("gauge_points_per_height", "a cylinder fit needs at least 5 gauge points");
+  }
+}
+
+void ReadFlangeStep(const ConfigReader& f, CalibrationPlan* plan) {
+  plan->jog_steps_mm = f.Numbers("jog_steps_mm", -1, Within(kMaxLengthMm));
+  plan->rotation_steps_deg = f.Numbers("rotation_steps_deg", -1, InRange(-90, 90));
+  plan->jog_target = static_cast<int>(f.Integer("jog_target", 0, IntegerAtLeast(0)));
+  if (plan->jog_steps_mm.size() < 2) f.Fail("jog_steps_mm", "a line fit needs at least 2 jogs");
+  if (plan->rotation_steps_deg.size() < 2) {
+    f.Fail("rotation_steps_deg", "a sphere fit needs at least 2 rotations per axis");
+  }
+}
+
+void ReadBaseStep(const ConfigReader& b, const CellDesign& cell, CalibrationPlan* plan) {
+  plan->base_station = StationOf(b, "station", cell);
+  const int count = b.SequenceSize("configurations_deg");
+  if (count < 3) b.Fail("configurations_deg", "a base best-fit needs at least 3 configurations");
+  const ConfigNode& list = *b.node().Find("configurations_deg");
+  ConfigNode resolved_list = ConfigNode::Sequence();
+  for (int k = 0; k < count; ++k) {
+    ConfigNode holder = ConfigNode::Map();
+    holder.Set("q", list.items[k]);
+    const ConfigReader item(holder, b.KeyPath("configurations_deg") + "[" + std::to_string(k) + "]");
+    plan->base_configurations.push_back(JointsDeg(item, "q"));
+    resolved_list.items.push_back(list.items[k]);
+  }
+  if (ConfigNode* resolved = b.resolved()) resolved->Set("configurations_deg", resolved_list);
+}
+
+}  // namespace
+
+void ReadCellLayout(const ConfigReader& r, CellDesign* cell) {
+  cell->name = r.String("name");
+  ReadErsPoints(r, cell);
+  ReadStations(r, cell);
   cell->w_T_b = ReadPoseKey(r, "robot_base");
   cell->w_T_o = ReadPoseKey(r, "workpiece_placement");
-
-  auto joints_deg = [](const ConfigReader& reader, const std::string& key) {
-    const std::vector<double> v = reader.Numbers(key, kRobotJoints, Within(kMaxAngleDeg));
-    Joints q;
-    for (int i = 0; i < kRobotJoints; ++i) q[i] = DegToRad(v[i]);
-    return q;
-  };
-  auto station_of = [&](const ConfigReader& reader, const std::string& key) {
-    std::vector<std::string> ids;
-    for (const TrackerStation& s : cell->stations) ids.push_back(s.id);
-    const std::string id = reader.Choice(key, ids, ids.front());
-    return station_index.at(id);
-  };
-  if (r.Has("ik_seed_deg")) cell->robot_home = joints_deg(r, "ik_seed_deg");
+  if (r.Has("ik_seed_deg")) cell->robot_home = JointsDeg(r, "ik_seed_deg");
   CalibrationPlan& plan = cell->plan;
   r.ReadMap("calibration", [&](const ConfigReader& c) {
-    plan.calibration_q = joints_deg(c, "pose_deg");
+    plan.calibration_q = JointsDeg(c, "pose_deg");
     plan.targets_from_design =
         c.Choice("targets_in_tool", {"measured", "design"}, "measured") == "design";
-    c.ReadMap("tool", [&](const ConfigReader& t) {
-      plan.tool_station = station_of(t, "station");
-      plan.gauge_heights_mm =
-          t.Numbers("gauge_heights_mm", -1, Within(kMaxLengthMm, GreaterThan(0)));
-      plan.gauge_points_per_height =
-          static_cast<int>(t.Integer("gauge_points_per_height", 6, IntegerAtLeast(1)));
-      plan.gauge_sector_deg = t.Number("gauge_sector_deg", 150.0, InRange(10, 360));
-      plan.end_face_points = static_cast<int>(t.Integer("end_face_points", 6, IntegerAtLeast(3)));
-      plan.end_face_radius_fraction = t.Number("end_face_radius_fraction", 0.6, InRange(0.05, 1.0));
-      if (plan.gauge_heights_mm.size() * plan.gauge_points_per_height < 5) {
-        t.Fail("gauge_points_per_height", "a cylinder fit needs at least 5 gauge points");
-      }
+    c.ReadMap("tool", [&](const ConfigReader& t) { ReadToolStep(t, *cell, &plan); });
+    c.ReadMap("flange", [&](const ConfigReader& f) { ReadFlangeStep(f, &plan); });
+    c.ReadMap("base", [&](const ConfigReader& b) { ReadBaseStep(b, *cell, &plan); });
+    c.ReadMap("workpiece", [&](const ConfigReader& w) {
+      plan.workpiece_station = StationOf(w, "station", *cell);
     });
-    c.ReadMap("flange", [&](const ConfigReader& f) {
-      plan.jog_steps_mm = f.Numbers("jog_steps_mm", -1, Within(kMaxLengthMm));
-      plan.rotation_steps_deg = f.Numbers("rotation_steps_deg", -1, InRange(-90, 90));
-      plan.jog_target = static_cast<int>(f.Integer("jog_target", 0, IntegerAtLeast(0)));
-      if (plan.jog_steps_mm.size() < 2) f.Fail("jog_steps_mm", "a line fit needs at least 2 jogs");
-      if (plan.rotation_steps_deg.size() < 2) {
-        f.Fail("rotation_steps_deg", "a sphere fit needs at least 2 rotations per axis");
-      }
-    });
-    c.ReadMap("base", [&](const ConfigReader& b) {
-      plan.base_station = station_of(b, "station");
-      const int count = b.SequenceSize("configurations_deg");
-      if (count < 3)
-        b.Fail("configurations_deg", "a base best-fit needs at least 3 configurations");
-      const ConfigNode& list = *b.node().Find("configurations_deg");
-      ConfigNode resolved_list = ConfigNode::Sequence();
-      for (int k = 0; k < count; ++k) {
-        ConfigNode holder = ConfigNode::Map();
-        holder.Set("q", list.items[k]);
-        const ConfigReader item(holder,
-                                b.KeyPath("configurations_deg") + "[" + std::to_string(k) + "]");
-        plan.base_configurations.push_back(joints_deg(item, "q"));
-        resolved_list.items.push_back(list.items[k]);
-      }
-      if (ConfigNode* resolved = b.resolved()) resolved->Set("configurations_deg", resolved_list);
-    });
-    c.ReadMap("workpiece",
-              [&](const ConfigReader& w) { plan.workpiece_station = station_of(w, "station"); });
   });
-  r.ReadMap("drilling",
-            [&](const ConfigReader& d) { plan.drilling_station = station_of(d, "station"); });
+  r.ReadMap("drilling", [&](const ConfigReader& d) {
+    plan.drilling_station = StationOf(d, "station", *cell);
+  });
 }
 
 ErrorModel ReadErrorModel(const ConfigReader& r, SourceMask* mask, AsBuiltDeviations* as_built) {
