@@ -19,11 +19,13 @@ for argument in "$@"; do
   case "$argument" in
     --sanitize)
       build_dir=build-sanitize
-      # Optimised but instrumented: the tests run many samples. Line tables
-      # only (-g1): the sanitizers' stack traces keep file:line, and the
-      # build takes 28 % less CPU than with full debug information.
+      # Optimised but instrumented: the tests run many samples. -O1, as the
+      # AddressSanitizer documentation advises, with line tables only (-g1):
+      # the stack traces keep file:line, and the build takes about half the
+      # CPU of -O2 -g (measured on its heaviest files: 41.8 -> 30.1 s for
+      # -g1, and -O1 a further 30 % less).
       cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DPOSEBUDGET_SANITIZE=ON
-                  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
+                  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
                   -DPOSEBUDGET_BUILD_BENCHMARKS=OFF)
       ;;
     --browser) browser=1 ;;
