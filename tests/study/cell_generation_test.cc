@@ -51,7 +51,11 @@ class CellGenerationTest : public ::testing::Test {
 
 void ExpectExactChain(const Study& study, const std::string& what) {
   const InverseKinematics ik = MakeInverseKinematics(study);
-  SampleSimulator simulator(study.cell, ErrorModel{}, AllSourcesOff(), CompensationSettings{}, ik);
+  // The simulator holds references: the error model and the mask outlive it.
+  const ErrorModel errors;
+  const SourceMask off = AllSourcesOff();
+  const CompensationSettings compensation;
+  SampleSimulator simulator(study.cell, errors, off, compensation, ik);
   SampleResult result;
   simulator.Run(SampleAddress::ForSample(3, 0), &result);
   ASSERT_TRUE(result.calibrated) << what << ": " << result.failure;
