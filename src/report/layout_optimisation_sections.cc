@@ -110,20 +110,18 @@ std::string AnswerTable(const Layouts& s) {
     header.push_back("p95 difference (" + unit + ")");
   }
   std::vector<std::vector<std::string>> rows;
+  const auto objective = t.Column("objective_mm");
   for (const std::string& name : s.names) {
     const std::size_t r = s.Row(name, s.metrics.front());
-    const auto objective = t.Column("objective_mm");
     std::vector<std::string> row = {
         "<b>" + HtmlEscape(name) + "</b>" + (name == s.winner ? " (recommended)" : ""),
         HtmlEscape(s.Cell(name, "role")), HtmlEscape(s.Cell(name, "k")),
         objective && t.OptionalNumber(r, *objective) ? Fixed(t.Number(r, *objective), 4) : "",
         ValueWithU(t, r, "holes_conformance_pct", 2, "%"),
         SignedWithCi(t, r, "holes_conformance_diff_pct", 2, "")};
-    for (const std::string& metric : s.metrics) {
-      const std::size_t m = s.Row(name, metric);
-      row.push_back(ValueWithU(t, m, "p95", 4, ""));
-      row.push_back(SignedWithCi(t, m, "p95_diff", 4, ""));
-    }
+    std::vector<std::size_t> metric_rows;
+    for (const std::string& metric : s.metrics) metric_rows.push_back(s.Row(name, metric));
+    AppendP95Cells(t, metric_rows, &row);
     rows.push_back(std::move(row));
   }
   return HtmlTableBlock("Verified layouts (Monte Carlo on the same samples)", header, rows, false);

@@ -250,6 +250,14 @@ std::string ValueWithU(const CsvTable& table, std::size_t row, const std::string
   return out + suffix;
 }
 
+void AppendP95Cells(const CsvTable& table, const std::vector<std::size_t>& rows,
+                    std::vector<std::string>* cells) {
+  for (const std::size_t m : rows) {
+    cells->push_back(ValueWithU(table, m, "p95", 4, ""));
+    cells->push_back(SignedWithCi(table, m, "p95_diff", 4, ""));
+  }
+}
+
 std::string SignedWithCi(const CsvTable& table, std::size_t row, const std::string& column,
                          int decimals, const std::string& unit) {
   const auto c = table.Column(column);

@@ -141,6 +141,11 @@ JsonValue ReferenceHoleValues(const ReportContext& context, const JsonValue* hol
 // number is shown at `decimals`.
 std::string ValueWithU(const CsvTable& table, std::size_t row, const std::string& column,
                        int decimals, const std::string& unit);
+// The cells a variant's table row gives each metric (rows: the variant's
+// row of each metric): its p95 with u, then its paired p95 difference with
+// the interval (scenarios.csv, layout_optimisation.csv).
+void AppendP95Cells(const CsvTable& table, const std::vector<std::size_t>& rows,
+                    std::vector<std::string>* cells);
 // A paired difference: "+x [lo, hi] unit" (signed), from `column` and
 // `column`_ci_lo/_ci_hi; empty for an empty cell.
 std::string SignedWithCi(const CsvTable& table, std::size_t row, const std::string& column,

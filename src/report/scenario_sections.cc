@@ -104,11 +104,9 @@ std::string AnswerTable(const Scenarios& s) {
                                         (name == s.names.front() ? " (reference)" : ""),
                                     ValueWithU(t, r, "holes_conformance_pct", 2, "%"),
                                     SignedWithCi(t, r, "holes_conformance_diff_pct", 2, "")};
-    for (const std::string& metric : s.metrics) {
-      const std::size_t m = s.Row(name, metric);
-      row.push_back(ValueWithU(t, m, "p95", 4, ""));
-      row.push_back(SignedWithCi(t, m, "p95_diff", 4, ""));
-    }
+    std::vector<std::size_t> metric_rows;
+    for (const std::string& metric : s.metrics) metric_rows.push_back(s.Row(name, metric));
+    AppendP95Cells(t, metric_rows, &row);
     const auto first_look = t.Column("first_look_pct");
     row.push_back(first_look && t.OptionalNumber(r, *first_look)
                       ? Fixed(t.Number(r, *first_look), 1) + " %"

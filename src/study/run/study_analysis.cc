@@ -48,8 +48,7 @@ StudyOutcome RunInRounds(const Study& study, const StudyRunOptions& options,
     } else {
       round->samples = next;
     }
-    progress.SetTotal(progress.done() +
-                      (samples.later_round ? samples.later_round(*round) : type.samples(*round)));
+    progress.SetTotal(progress.done() + (samples.set ? next : type.samples(*round)));
     analysis = analyse(*round, progress);
   }
   StudyOutcome outcome;

@@ -42,13 +42,12 @@ using StudyAnalyser = std::function<StudyAnalysis(const Study&, StudyProgress&)>
 
 // Which sample count the rounds grow, for a type whose precision figures
 // rest on one run of the study rather than on all of them (allocation: its
-// fresh verification run). Left empty: study.samples, and a round simulates
-// the whole study (StudyTypeEntry::samples).
+// fresh verification run), so that a round after the first simulates that
+// run alone. Left empty: study.samples, and a round simulates the whole
+// study (StudyTypeEntry::samples).
 struct RoundSamples {
   std::function<std::int64_t(const Study&)> get;
   std::function<void(Study*, std::int64_t)> set;
-  // Samples a round after the first simulates.
-  std::function<std::int64_t(const Study&)> later_round;
 };
 
 StudyOutcome RunInRounds(const Study& study, const StudyRunOptions& options,

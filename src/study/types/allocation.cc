@@ -988,7 +988,6 @@ StudyOutcome RunAllocationStudy(const Study& study, const StudyRunOptions& optio
   RoundSamples fresh;
   fresh.get = FreshSamples;
   fresh.set = [](Study* round, std::int64_t n) { round->allocation.verification_samples = n; };
-  fresh.later_round = FreshSamples;
   return RunInRounds(
       study, options,
       [&search](const Study& round, StudyProgress& progress) {
